@@ -1,0 +1,3 @@
+add_executable(imu_position_fusion imu_position_fusion.cpp)
+target_link_libraries(imu_position_fusion PRIVATE fire_livwo::core fire_livwo::factors)
+fire_livwo_target_defaults(imu_position_fusion)

@@ -1,0 +1,244 @@
+// IMU: static initialisation, the process model's Jacobians against central differences,
+// propagation against an analytic trajectory, and undistortion of a scan under known motion.
+#include <fire_livwo/core/imu_initializer.hpp>
+#include <fire_livwo/core/imu_process_model.hpp>
+#include <fire_livwo/core/imu_propagator.hpp>
+#include <fire_livwo/core/undistortion.hpp>
+#include <fire_livwo/testing/random_state.hpp>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace fl = fire_livwo;
+using fl::Mat3d;
+using fl::NavState;
+using fl::Vec3d;
+namespace so3 = fl::so3;
+
+namespace {
+
+const Vec3d kGravity(0.0, 0.0, -9.81);
+
+// Constant body angular rate ω and constant world acceleration a: closed-form trajectory.
+struct AnalyticMotion {
+  Mat3d R0 = so3::Exp(Vec3d(0.1, -0.2, 0.3));
+  Vec3d p0 = Vec3d(1.0, 2.0, 0.5);
+  Vec3d v0 = Vec3d(0.3, -0.1, 0.05);
+  Vec3d omega = Vec3d(0.05, -0.1, 0.3);  // rad/s, body frame
+  Vec3d a = Vec3d(0.2, 0.1, -0.05);      // m/s², world frame
+  Vec3d bg = Vec3d::Zero();
+  Vec3d ba = Vec3d::Zero();
+
+  Mat3d R(double t) const { return R0 * so3::Exp(Vec3d(omega * t)); }
+  Vec3d p(double t) const { return p0 + v0 * t + 0.5 * a * t * t; }
+  Vec3d v(double t) const { return v0 + a * t; }
+  fl::ImuSample sample(double t) const {
+    fl::ImuSample s;
+    s.t = t;
+    s.gyro = omega + bg;
+    s.acc = R(t).transpose() * (a - kGravity) + ba;
+    return s;
+  }
+  NavState state(double t) const {
+    NavState x;
+    x.get<fl::nav::R_G_I>() = R(t);
+    x.get<fl::nav::p_G_I>() = p(t);
+    x.get<fl::nav::v_G>() = v(t);
+    x.get<fl::nav::b_g>() = bg;
+    x.get<fl::nav::b_a>() = ba;
+    x.get<fl::nav::g_G>() = kGravity;
+    return x;
+  }
+};
+
+// Propagates the exact initial state through exact samples at `rate_hz` for `duration` s.
+NavState propagate_analytic(const AnalyticMotion& m, double rate_hz, double duration,
+                            fl::PoseTrack* track = nullptr) {
+  fl::IteratedEskf<NavState> filter(m.state(0.0), NavState::Covariance::Identity() * 1e-6);
+  fl::ImuPropagator prop;
+  prop.reset(0.0, m.sample(0.0));
+  const int n = static_cast<int>(std::lround(duration * rate_hz));
+  for (int k = 1; k <= n + 1; ++k) prop.add(m.sample(k / rate_hz));
+  const fl::PropagationReport rep = prop.propagate_to(filter, duration, track);
+  EXPECT_EQ(rep.failed_steps, 0);
+  EXPECT_FALSE(rep.gap_exceeded);
+  return filter.state();
+}
+
+}  // namespace
+
+TEST(ImuInitializer, RecoversGravityDirectionAndGyroBias) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Mat3d R_true = so3::Exp(Vec3d(0.2, -0.35, 1.0));  // tilted, arbitrary yaw
+  const Vec3d bg(0.004, -0.002, 0.001);
+  fl::ImuInitializer init;
+  fl::ImuInitStatus st = fl::ImuInitStatus::kCollecting;
+  for (int k = 0; k < 100; ++k) {
+    fl::ImuSample s;
+    s.t = 0.005 * k;
+    s.gyro = bg + 1e-3 * Vec3d(n(rng), n(rng), n(rng));
+    s.acc = R_true.transpose() * (-kGravity) + 0.02 * Vec3d(n(rng), n(rng), n(rng));
+    st = init.add(s);
+  }
+  ASSERT_EQ(st, fl::ImuInitStatus::kReady);
+  const fl::ImuInitialization& r = init.result();
+  // Roll and pitch are observable: the body's view of "up" must match.
+  EXPECT_LT((r.R_G_I.transpose() * Vec3d::UnitZ() - R_true.transpose() * Vec3d::UnitZ()).norm(), 5e-3);
+  EXPECT_LT((r.gyro_bias - bg).norm(), 5e-4);  // σ/√N ≈ 1e-4 per axis
+  EXPECT_DOUBLE_EQ(r.acc_unit_scale, 1.0);
+  EXPECT_NEAR(r.measured_gravity_m_s2, 9.81, 0.02);
+  const NavState x = r.state();
+  EXPECT_LT((x.get<fl::nav::g_G>() - kGravity).norm(), 1e-12);
+}
+
+TEST(ImuInitializer, DetectsGUnitsMotionAndBadUnits) {
+  fl::ImuInitializerOptions opt;
+  opt.window_samples = 20;
+  {
+    fl::ImuInitializer init(opt);
+    for (int k = 0; k < 20; ++k) init.add({0.01 * k, Vec3d::Zero(), Vec3d(0.0, 0.0, 1.0)});  // in g
+    ASSERT_EQ(init.status(), fl::ImuInitStatus::kReady);
+    EXPECT_DOUBLE_EQ(init.result().acc_unit_scale, 9.81);
+  }
+  {
+    fl::ImuInitializer init(opt);
+    for (int k = 0; k < 20; ++k) {
+      init.add({0.01 * k, Vec3d(0.0, 0.0, (k % 2) ? 0.5 : -0.5), Vec3d(0.0, 0.0, 9.81)});
+    }
+    EXPECT_EQ(init.status(), fl::ImuInitStatus::kMoving);
+    // Standing still afterwards: the window slides and becomes ready.
+    for (int k = 20; k < 40; ++k) init.add({0.01 * k, Vec3d::Zero(), Vec3d(0.0, 0.0, 9.81)});
+    EXPECT_EQ(init.status(), fl::ImuInitStatus::kReady);
+  }
+  {
+    fl::ImuInitializer init(opt);
+    for (int k = 0; k < 20; ++k) init.add({0.01 * k, Vec3d::Zero(), Vec3d(0.0, 0.0, 4.0)});
+    EXPECT_EQ(init.status(), fl::ImuInitStatus::kBadUnits);
+  }
+  {
+    fl::ImuInitializer init(opt);
+    init.add({0.0, Vec3d::Zero(), Vec3d(0.0, 0.0, 9.81)});
+    init.add({-0.01, Vec3d::Zero(), Vec3d(0.0, 0.0, 9.81)});  // backwards
+    init.add({0.01, Vec3d::Constant(std::numeric_limits<double>::quiet_NaN()), Vec3d::Zero()});
+    EXPECT_EQ(init.skipped_samples(), 2);
+  }
+  opt.window_samples = 1;
+  EXPECT_THROW(fl::ImuInitializer{opt}, std::invalid_argument);
+}
+
+// F of the process model against central differences of the model itself:
+// F·δ ≈ f(x ⊞ δ) ⊟ f(x).
+TEST(ImuProcessModel, TransitionJacobianMatchesCentralDifferences) {
+  std::mt19937 rng(4);
+  const fl::ImuProcessModel model;
+  for (int trial = 0; trial < 10; ++trial) {
+    NavState x = fl::testing::random_state<NavState>(rng, 1.0);
+    x.get<fl::nav::g_G>() = kGravity;
+    const fl::ImuInput u{Vec3d(0.3, -0.5, 1.1), Vec3d(0.5, -0.2, 9.6), Vec3d(0.35, -0.45, 1.0),
+                         Vec3d(0.6, -0.1, 9.9)};
+    const double dt = 0.02;
+    NavState fx = x;
+    NavState::Covariance F, Q;
+    ASSERT_TRUE(model.propagate(fx, u, dt, F, Q));
+    NavState::Covariance Fn;
+    const double h = 1e-6;
+    for (int i = 0; i < NavState::kDof; ++i) {
+      NavState::Tangent e = NavState::Tangent::Zero();
+      e(i) = h;
+      NavState xp = x.plus(e), xm = x.plus(-e);
+      NavState::Covariance dummyF, dummyQ;
+      model.propagate(xp, u, dt, dummyF, dummyQ);
+      model.propagate(xm, u, dt, dummyF, dummyQ);
+      Fn.col(i) = (xp.minus(fx) - xm.minus(fx)) / (2 * h);
+    }
+    EXPECT_LT((F - Fn).cwiseAbs().maxCoeff(), 1e-7) << "trial " << trial << "\n" << (F - Fn);
+    EXPECT_LT((Q - Q.transpose()).norm(), 1e-18);
+  }
+}
+
+TEST(ImuPropagation, ReproducesAnAnalyticTrajectory) {
+  const AnalyticMotion m;
+  const double T = 10.0;
+  const NavState x200 = propagate_analytic(m, 200.0, T);
+  const NavState x400 = propagate_analytic(m, 400.0, T);
+  const NavState truth = m.state(T);
+  const double e_p200 = (x200.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm();
+  const double e_p400 = (x400.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm();
+  const double e_v200 = (x200.get<fl::nav::v_G>() - truth.get<fl::nav::v_G>()).norm();
+  const double e_r200 = so3::Log<double>(truth.get<fl::nav::R_G_I>().transpose() *
+                                         x200.get<fl::nav::R_G_I>())
+                            .norm();
+  // 10 s at 200 Hz: sub-millimetre (the rotation is exact for a constant rate).
+  EXPECT_LT(e_p200, 1e-3) << e_p200;
+  EXPECT_LT(e_v200, 2e-4) << e_v200;
+  EXPECT_LT(e_r200, 1e-10) << e_r200;
+  // Second order: halving Δt divides the error by about four.
+  EXPECT_LT(e_p400, e_p200 / 3.0) << e_p200 << " " << e_p400;
+}
+
+TEST(ImuPropagation, RejectsBackwardStampsAndReportsGaps) {
+  const AnalyticMotion m;
+  fl::IteratedEskf<NavState> filter(m.state(0.0), NavState::Covariance::Identity() * 1e-6);
+  fl::ImuPropagator prop(fl::ImuProcessModel{}, 0.02);
+  prop.reset(0.0, m.sample(0.0));
+  EXPECT_TRUE(prop.add(m.sample(0.005)));
+  EXPECT_FALSE(prop.add(m.sample(0.004)));  // goes backwards
+  EXPECT_FALSE(prop.add(m.sample(0.005)));  // duplicate stamp
+  fl::ImuSample nan = m.sample(0.006);
+  nan.acc(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(prop.add(nan));
+  EXPECT_EQ(prop.rejected_samples(), 3);
+  EXPECT_TRUE(prop.add(m.sample(0.1)));  // 95 ms gap
+  const auto rep = prop.propagate_to(filter, 0.1);
+  EXPECT_TRUE(rep.gap_exceeded);
+  EXPECT_EQ(rep.steps, 2);
+  EXPECT_TRUE(filter.state().all_finite());
+  EXPECT_TRUE(prop.propagate_to(filter, 0.05).target_in_past);
+}
+
+// A static scene scanned during 0.1 s of known motion: undistortion through the propagated
+// track brings every point into the scan-end LiDAR frame to well below 1 mm.
+TEST(Undistortion, RecoversTheStaticSceneUnderKnownMotion) {
+  AnalyticMotion m;
+  m.omega = Vec3d(0.1, -0.2, 0.8);  // fast turn: ~4.6° over the scan
+  m.v0 = Vec3d(1.5, 0.2, 0.0);
+  fl::Pose T_I_L;
+  T_I_L.R = so3::Exp(Vec3d(0.0, 0.05, 0.02));
+  T_I_L.p = Vec3d(0.1, -0.02, 0.08);
+
+  const double t_start = 0.0, t_end = 0.1;
+  fl::PoseTrack track;
+  propagate_analytic(m, 200.0, t_end, &track);
+
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> ut(t_start, t_end);
+  std::vector<Vec3d> scene;
+  std::vector<double> times;
+  for (int i = 0; i < 2000; ++i) {
+    scene.push_back(Vec3d(15.0 * u(rng), 15.0 * u(rng), 3.0 * u(rng)) + Vec3d(20.0, 0.0, 0.0));
+    times.push_back(ut(rng));
+  }
+  std::sort(times.begin(), times.end());
+
+  auto T_G_L = [&](double t) {
+    fl::Pose T_G_I{m.R(t), m.p(t)};
+    return T_G_I * T_I_L;
+  };
+  const fl::Pose T_Lend_G = T_G_L(t_end).inverse();
+  fl::Undistorter undistort(track, t_end, T_I_L);
+  double worst = 0.0, raw_worst = 0.0;
+  for (std::size_t i = 0; i < scene.size(); ++i) {
+    const Vec3d p_L = T_G_L(times[i]).inverse() * scene[i];  // what the LiDAR measured at t_i
+    const Vec3d expected = T_Lend_G * scene[i];
+    worst = std::max(worst, (undistort(p_L, times[i]) - expected).norm());
+    raw_worst = std::max(raw_worst, (p_L - expected).norm());
+  }
+  EXPECT_GT(raw_worst, 0.5);  // the distortion is real (metres at 35 m range)
+  EXPECT_LT(worst, 1e-3) << worst;
+}

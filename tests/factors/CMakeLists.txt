@@ -1,0 +1,2 @@
+fire_livwo_add_test(test_position_factor SOURCES test_position_factor.cpp
+                    LIBS fire_livwo::factors fire_livwo::testing)
