@@ -30,17 +30,22 @@ struct AnalyticMotion {
   Vec3d v0 = Vec3d(0.3, -0.1, 0.05);
   Vec3d omega = Vec3d(0.05, -0.1, 0.3);  // rad/s, body frame
   Vec3d a = Vec3d(0.2, 0.1, -0.05);      // m/s², world frame
+  Vec3d a_wave = Vec3d::Zero();          // optional a_wave·sin(w t) on top [m/s²]
+  double w = 0.8;                        // [rad/s]
   Vec3d bg = Vec3d::Zero();
   Vec3d ba = Vec3d::Zero();
 
   Mat3d R(double t) const { return R0 * so3::Exp(Vec3d(omega * t)); }
-  Vec3d p(double t) const { return p0 + v0 * t + 0.5 * a * t * t; }
-  Vec3d v(double t) const { return v0 + a * t; }
+  Vec3d acc(double t) const { return a + a_wave * std::sin(w * t); }
+  Vec3d p(double t) const {
+    return p0 + v0 * t + 0.5 * a * t * t + a_wave * ((t - std::sin(w * t) / w) / w);
+  }
+  Vec3d v(double t) const { return v0 + a * t + a_wave * ((1.0 - std::cos(w * t)) / w); }
   fl::ImuSample sample(double t) const {
     fl::ImuSample s;
     s.t = t;
     s.gyro = omega + bg;
-    s.acc = R(t).transpose() * (a - kGravity) + ba;
+    s.acc = R(t).transpose() * (acc(t) - kGravity) + ba;
     return s;
   }
   NavState state(double t) const {
@@ -161,24 +166,40 @@ TEST(ImuProcessModel, TransitionJacobianMatchesCentralDifferences) {
   }
 }
 
-TEST(ImuPropagation, ReproducesAnAnalyticTrajectory) {
-  const AnalyticMotion m;
-  const double T = 10.0;
-  const NavState x200 = propagate_analytic(m, 200.0, T);
-  const NavState x400 = propagate_analytic(m, 400.0, T);
+struct PropagationErrors {
+  double p, v, r;
+};
+PropagationErrors propagation_errors(const AnalyticMotion& m, double rate_hz, double T) {
+  const NavState x = propagate_analytic(m, rate_hz, T);
   const NavState truth = m.state(T);
-  const double e_p200 = (x200.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm();
-  const double e_p400 = (x400.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm();
-  const double e_v200 = (x200.get<fl::nav::v_G>() - truth.get<fl::nav::v_G>()).norm();
-  const double e_r200 = so3::Log<double>(truth.get<fl::nav::R_G_I>().transpose() *
-                                         x200.get<fl::nav::R_G_I>())
-                            .norm();
-  // 10 s at 200 Hz: sub-millimetre (the rotation is exact for a constant rate).
-  EXPECT_LT(e_p200, 1e-3) << e_p200;
-  EXPECT_LT(e_v200, 2e-4) << e_v200;
-  EXPECT_LT(e_r200, 1e-10) << e_r200;
-  // Second order: halving Δt divides the error by about four.
-  EXPECT_LT(e_p400, e_p200 / 3.0) << e_p200 << " " << e_p400;
+  return {(x.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm(),
+          (x.get<fl::nav::v_G>() - truth.get<fl::nav::v_G>()).norm(),
+          so3::Log<double>(truth.get<fl::nav::R_G_I>().transpose() * x.get<fl::nav::R_G_I>()).norm()};
+}
+
+// Constant body rate and constant world acceleration: the trapezoid on the world acceleration
+// integrates this motion exactly, so 10 s at 200 Hz reproduce it to round-off.
+TEST(ImuPropagation, ReproducesConstantRateAndAcceleration) {
+  const AnalyticMotion m;
+  const PropagationErrors e = propagation_errors(m, 200.0, 10.0);
+  EXPECT_LT(e.p, 1e-9) << e.p;
+  EXPECT_LT(e.v, 1e-10) << e.v;
+  EXPECT_LT(e.r, 1e-10) << e.r;
+}
+
+// With a time-varying acceleration the scheme is second order: sub-millimetre after 10 s at
+// 200 Hz, and halving Δt divides the error by about four.
+TEST(ImuPropagation, IsSecondOrderForVaryingAcceleration) {
+  AnalyticMotion m;
+  m.a_wave = Vec3d(0.5, -0.4, 0.1);
+  const PropagationErrors e200 = propagation_errors(m, 200.0, 10.0);
+  const PropagationErrors e400 = propagation_errors(m, 400.0, 10.0);
+  EXPECT_LT(e200.p, 1e-3) << e200.p;
+  EXPECT_LT(e200.v, 2e-4) << e200.v;
+  EXPECT_LT(e200.r, 1e-10) << e200.r;
+  const double ratio = e200.p / e400.p;
+  EXPECT_GT(ratio, 3.0) << e200.p << " " << e400.p;
+  EXPECT_LT(ratio, 5.0) << e200.p << " " << e400.p;
 }
 
 TEST(ImuPropagation, RejectsBackwardStampsAndReportsGaps) {
