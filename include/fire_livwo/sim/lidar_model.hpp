@@ -1,0 +1,51 @@
+#pragma once
+/// @file LiDAR model (Livox AVIA-like): a non-repetitive precessing rosette over a 70.4° × 77.2°
+/// field of view, each point taken at its own time from the moving pose, range noise, and smoke:
+/// two-way attenuation shortens the range and beams echo off particles (false points in the air).
+
+#include <functional>
+
+#include <fire_livwo/sensors/lidar_scan.hpp>
+#include <fire_livwo/sim/random.hpp>
+#include <fire_livwo/sim/scenario.hpp>
+#include <fire_livwo/sim/smoke_field.hpp>
+#include <fire_livwo/sim/trajectory.hpp>
+#include <fire_livwo/sim/world.hpp>
+
+namespace fire_livwo {
+
+/// The body pose at a time; the simulator passes the trajectory, tests a fixed pose.
+using PoseFunction = std::function<TrajectoryState(double)>;
+
+/// Per-scan statistics (ground truth for detectors and tests).
+struct LidarScanStats {
+  int beams = 0;          ///< beams emitted
+  int wall_returns = 0;   ///< returns off surfaces
+  int smoke_returns = 0;  ///< false returns off smoke particles
+  int lost = 0;           ///< beams with no detectable echo
+};
+
+/// Generates LiDAR scans.
+class LidarSimulator {
+ public:
+  /// Uses the scenario's LiDAR model, T_I_L, range noise and seed.
+  LidarSimulator(const Scenario& scenario, const World& world, const SmokeField& smoke,
+                 const CentreLine& line);
+  /// The scan starting at t0; `pose` gives the body state at each point's time.
+  LidarScan scan(double t0, const PoseFunction& pose, LidarScanStats* stats = nullptr);
+  /// Unit direction of beam i of the scan starting at t0, in L (deterministic pattern).
+  [[nodiscard]] Eigen::Vector3d beam_direction(double t_abs, int line) const;
+
+ private:
+  LidarModel model_;
+  Eigen::Isometry3d T_I_L_;
+  double range_sigma_;
+  bool noiseless_;
+  const World& world_;
+  const SmokeField& smoke_;
+  const CentreLine& line_;
+  Random rng_;
+  double s_hint_ = 0.0;
+};
+
+}  // namespace fire_livwo

@@ -1,0 +1,164 @@
+#pragma once
+/// @file A simulation scenario: tunnel, clutter, smoke, slip, trajectory and the sensor rig.
+/// Loaded from YAML (keys and units in docs/simulator.md) or taken from the built-in set.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <fire_livwo/sensors/calibration.hpp>
+
+namespace fire_livwo {
+
+/// Wall texture class of a tunnel section (drives camera texture and wall roughness).
+enum class WallTexture { kRich = 0, kWeak = 1, kRepetitive = 2 };
+
+/// One piece of the tunnel centre line, with what lines its walls.
+struct TunnelSection {
+  std::string name;        ///< label (e.g. "Tunnel1")
+  double length_m = 10.0;  ///< horizontal length along the centre line [m]
+  double turn_rad = 0.0;   ///< heading change over the section, smooth (left positive) [rad]
+  double grade_end = 0.0;  ///< grade dz/ds reached at the section end (smoothly) [-]
+  WallTexture texture = WallTexture::kRich;  ///< camera texture class
+  double roughness_m = 0.05;                 ///< wall relief amplitude [m]
+  double pillars_per_100m = 0.0;             ///< support pillars along the walls [1/100 m]
+  double niches_per_100m = 0.0;              ///< wall niches (recesses ~1.5 m) [1/100 m]
+  double galleries_per_100m = 0.0;           ///< side galleries (recesses ~6 m deep) [1/100 m]
+  double roof_bolt_spacing_m = 0.0;  ///< roof-bolt plate spacing along the path, 0 = none [m]
+  bool pipe = false;                 ///< a pipe along the left wall
+  bool cable_tray = false;           ///< a cable tray along the right wall
+};
+
+/// A smoke zone along the path: β rises smoothly from 0 to its peak and back (paper eq. (13)).
+struct SmokeZone {
+  double start_m = 0.0;            ///< path position where smoke begins [m]
+  double end_m = 0.0;              ///< path position where smoke ends [m]
+  double peak_m = 0.0;             ///< path position of the densest smoke [m]
+  double beta_per_m = 0.0;         ///< peak scattering coefficient β for visible light [1/m]
+  double airlight = 0.8;           ///< airlight A of eq. (13) as a fraction of full scale [0..1]
+  double lidar_beta_factor = 0.6;  ///< β_lidar = factor·β (near-IR scatters less) [-]
+};
+
+/// A wheel-slip zone: the odometer over-reads the forward speed.
+struct SlipZone {
+  double start_m = 0.0;       ///< path position where slip begins [m]
+  double end_m = 0.0;         ///< path position where slip ends [m]
+  double slip_ratio = 0.2;    ///< measured = (1 + slip)·true forward speed [-]
+  double lateral_mps = 0.05;  ///< 1σ of the lateral skid velocity reported under slip [m/s]
+};
+
+/// LiDAR model parameters (Livox AVIA-like non-repetitive rosette).
+struct LidarModel {
+  double rate_hz = 10.0;               ///< scan rate [Hz]
+  int points_per_scan = 10000;         ///< emitted beams per scan [-]
+  double fov_horizontal_rad = 1.2287;  ///< full horizontal FOV [rad] (70.4°)
+  double fov_vertical_rad = 1.3474;    ///< full vertical FOV [rad] (77.2°)
+  int lines = 6;                       ///< laser lines (ring values 0..lines−1) [-]
+  double min_range_m = 0.5;            ///< blind zone [m]
+  double max_range_m = 200.0;          ///< maximum range [m]
+  double false_return_prob = 0.5;      ///< probability a beam scattered in smoke echoes back [-]
+  double detect_threshold = 2.0e-4;    ///< minimum ρ·t²/r² (r in m) for a wall echo [-]
+};
+
+/// 4D radar model parameters (Oculii Eagle-like).
+struct RadarModel {
+  double rate_hz = 12.5;              ///< scan rate [Hz]
+  int rays_per_scan = 1500;           ///< probing rays per scan (detections are fewer) [-]
+  double fov_azimuth_rad = 2.0944;    ///< full azimuth FOV [rad] (120°)
+  double fov_elevation_rad = 0.5236;  ///< full elevation FOV [rad] (30°)
+  double max_range_m = 80.0;          ///< maximum range [m]
+  double detect_prob = 0.15;          ///< detection probability of a strong wall return [-]
+  int false_alarms_per_scan = 5;      ///< uniformly spread false alarms [-]
+  double multipath_prob = 0.03;       ///< probability a detection has a mirrored ghost [-]
+};
+
+/// Camera model parameters.
+struct CameraModel {
+  double rate_hz = 10.0;       ///< frame rate [Hz]
+  double exposure_s = 0.01;    ///< exposure time [s]
+  double light_range_m = 6.0;  ///< distance at which the robot's lights fall to half [m]
+  double gain = 2.0;           ///< brightness gain at exposure 10 ms [-]
+  double ambient = 0.03;       ///< ambient light level [0..1]
+};
+
+/// Wheel odometry model parameters.
+struct WheelModel {
+  double rate_hz = 50.0;  ///< output rate [Hz]
+  double scale = 1.0;     ///< scale error: measured = scale·true forward speed [-]
+  bool yaw_rate = true;   ///< publish a yaw rate
+};
+
+/// IMU model parameters.
+struct ImuModel {
+  double rate_hz = 200.0;                                ///< sample rate [Hz]
+  Eigen::Vector3d gyro_bias0 = Eigen::Vector3d::Zero();  ///< initial gyro bias [rad/s]
+  Eigen::Vector3d acc_bias0 = Eigen::Vector3d::Zero();   ///< initial accelerometer bias [m/s²]
+};
+
+/// Robot motion along the centre line.
+struct TrajectoryModel {
+  double speed_mps = 0.3;           ///< cruise speed [m/s]
+  double accel_time_s = 4.0;        ///< duration of the smooth start and stop ramps [s]
+  double still_start_s = 2.0;       ///< standing still at the start (IMU initialisation) [s]
+  double still_end_s = 1.0;         ///< standing still at the end [s]
+  double lateral_offset_m = 0.0;    ///< offset from the centre line, left positive [m]
+  double sensor_height_m = 0.6;     ///< IMU height above the floor [m]
+  double max_yaw_rate_radps = 0.2;  ///< limit checked at load time [rad/s]
+  Eigen::Vector3d start_position_m = Eigen::Vector3d::Zero();  ///< centre-line start in G [m]
+  double start_heading_rad = 0.0;  ///< initial heading (yaw of the centre line) [rad]
+};
+
+/// A full scenario.
+struct Scenario {
+  std::string name;                     ///< scenario name
+  std::uint64_t seed = 1;               ///< random seed (same seed → same data)
+  double width_m = 4.5;                 ///< tunnel floor width [m]
+  double wall_height_m = 2.2;           ///< height of the vertical side walls [m]
+  double arch_height_m = 1.0;           ///< rise of the roof arch above the walls [m]
+  std::vector<TunnelSection> sections;  ///< centre line, in order
+  std::vector<SmokeZone> smoke;         ///< smoke zones
+  std::vector<SlipZone> slip;           ///< wheel-slip zones
+  TrajectoryModel trajectory;           ///< motion
+  ImuModel imu;                         ///< IMU model
+  LidarModel lidar;                     ///< LiDAR model
+  RadarModel radar;                     ///< radar model
+  CameraModel camera;                   ///< camera model
+  WheelModel wheel;                     ///< wheel odometry model
+  Calibration calibration;              ///< rig calibration and noise (what a pipeline reads)
+  int control_points = 20;              ///< number of total-station control points
+  bool noiseless = false;               ///< disable every noise source (for tests)
+  std::string yaml;                     ///< the YAML text it was parsed from (copied to datasets)
+
+  /// Total centre-line length [m].
+  [[nodiscard]] double path_length_m() const {
+    double s = 0.0;
+    for (const auto& sec : sections) s += sec.length_m;
+    return s;
+  }
+};
+
+/// Parses a scenario from YAML text. `source` names the file in error messages.
+/// @throws std::invalid_argument naming the key and the value on a missing key, a wrong unit
+///         (e.g. `speed` instead of `speed_mps`) or an impossible value.
+Scenario parse_scenario_yaml(const std::string& yaml_text, const std::string& source = "<string>");
+
+/// Loads a scenario from a YAML file. @throws std::invalid_argument (bad content or unreadable
+/// file).
+Scenario load_scenario_file(const std::string& path);
+
+/// Names of the built-in scenarios: mine, corridor, smoke, room.
+std::vector<std::string> builtin_scenario_names();
+
+/// YAML text of a built-in scenario. @throws std::invalid_argument for an unknown name.
+std::string builtin_scenario_yaml(const std::string& name);
+
+/// A built-in scenario by name, or a YAML file when `name_or_path` is not a built-in name.
+Scenario resolve_scenario(const std::string& name_or_path);
+
+/// Checks the values of a scenario (also called by the parser).
+/// @throws std::invalid_argument naming the key and the value.
+void validate_scenario(const Scenario& scenario);
+
+}  // namespace fire_livwo

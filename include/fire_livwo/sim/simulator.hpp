@@ -1,0 +1,82 @@
+#pragma once
+/// @file The simulator: a time-ordered stream of measurements of all five sensors for a
+/// scenario, with ground truth. Deterministic for a seed.
+
+#include <memory>
+#include <vector>
+
+#include <fire_livwo/sensors/measurement.hpp>
+#include <fire_livwo/sim/scenario.hpp>
+#include <fire_livwo/sim/smoke_field.hpp>
+#include <fire_livwo/sim/trajectory.hpp>
+#include <fire_livwo/sim/world.hpp>
+
+namespace fire_livwo {
+
+/// Which sensors to simulate (all by default).
+struct SimulatorOptions {
+  bool imu = true;     ///< IMU samples
+  bool lidar = true;   ///< LiDAR scans
+  bool radar = true;   ///< radar scans
+  bool camera = true;  ///< camera frames
+  bool wheel = true;   ///< wheel twists
+};
+
+/// A total-station control point (paper Sec. VI: 20 points along the route).
+struct ControlPoint {
+  int id = 0;                                     ///< index along the route
+  double t = 0.0;                                 ///< time the robot passes it [s]
+  double s = 0.0;                                 ///< path position [m]
+  Eigen::Vector3d p_G = Eigen::Vector3d::Zero();  ///< IMU position in G [m]
+};
+
+/// Ground truth of the conditions at one LiDAR scan (to score degeneracy detectors).
+struct ConditionSample {
+  double t = 0.0;           ///< scan start [s]
+  double s = 0.0;           ///< path position [m]
+  int section = 0;          ///< section index
+  double beta_per_m = 0.0;  ///< visible-light scattering coefficient at the robot [1/m]
+  double camera_mean_transmittance = 1.0;  ///< of the last camera frame (eq. (15)-like)
+  int clutter_10m = 0;                     ///< clutter objects within ±5 m (geometric richness)
+  int lidar_wall_returns = 0;              ///< LiDAR returns off surfaces in this scan
+  int lidar_smoke_returns = 0;             ///< LiDAR false returns off smoke in this scan
+  double wheel_slip = 0.0;                 ///< slip ratio in force
+};
+
+/// Pulls measurements in stamp order (ties: IMU, LiDAR, radar, camera, wheel). A LiDAR scan is
+/// stamped with its start and emitted at that position of the stream.
+class Simulator {
+ public:
+  /// Builds world, trajectory and sensor models.
+  explicit Simulator(const Scenario& scenario, SimulatorOptions options = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// The next measurement; false when the scenario is over.
+  bool next(Measurement& m);
+  /// Duration of the scenario [s].
+  [[nodiscard]] double duration() const;
+  /// Fraction of the scenario emitted so far [0..1].
+  [[nodiscard]] double progress() const;
+  /// The scenario.
+  [[nodiscard]] const Scenario& scenario() const;
+  /// The world (mesh, clutter, texture).
+  [[nodiscard]] const World& world() const;
+  /// The ground-truth trajectory.
+  [[nodiscard]] const Trajectory& trajectory() const;
+  /// The smoke field.
+  [[nodiscard]] const SmokeField& smoke() const;
+  /// Control points, evenly spaced along the path.
+  [[nodiscard]] std::vector<ControlPoint> control_points() const;
+  /// Conditions recorded so far (one per LiDAR scan).
+  [[nodiscard]] const std::vector<ConditionSample>& conditions() const;
+  /// Camera rays cast so far.
+  [[nodiscard]] std::size_t camera_rays() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fire_livwo

@@ -1,0 +1,118 @@
+// LiDAR model (see lidar_model.hpp).
+#include <fire_livwo/sim/lidar_model.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace fire_livwo {
+namespace {
+// Rosette of the non-repetitive pattern: radial oscillation and precession frequencies [Hz].
+// Incommensurate, so the pattern never repeats and coverage grows with integration time.
+constexpr double kRadialHz = 183.71;
+constexpr double kPrecessHz = 12.347;
+}  // namespace
+
+LidarSimulator::LidarSimulator(const Scenario& scenario, const World& world,
+                               const SmokeField& smoke, const CentreLine& line)
+    : model_(scenario.lidar),
+      T_I_L_(scenario.calibration.T_I_L),
+      range_sigma_(scenario.calibration.noise.lidar_range_m),
+      noiseless_(scenario.noiseless),
+      world_(world),
+      smoke_(smoke),
+      line_(line),
+      rng_(scenario.seed, 2) {}
+
+Eigen::Vector3d LidarSimulator::beam_direction(double t_abs, int line) const {
+  const double phase_line = 2.0 * M_PI * line / model_.lines;
+  const double rho = std::sin(2.0 * M_PI * kRadialHz * t_abs + 0.5 * phase_line);
+  const double alpha = 2.0 * M_PI * kPrecessHz * t_abs + phase_line;
+  const double az = 0.5 * model_.fov_horizontal_rad * rho * std::cos(alpha);
+  const double el = 0.5 * model_.fov_vertical_rad * rho * std::sin(alpha);
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
+LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanStats* stats) {
+  LidarScan out;
+  out.t = t0;
+  out.points.reserve(static_cast<std::size_t>(model_.points_per_scan));
+  LidarScanStats st;
+  const double period = 1.0 / model_.rate_hz;
+  const int n = model_.points_per_scan;
+  const Eigen::Matrix3d R_I_L = T_I_L_.linear();
+  const Eigen::Vector3d t_I_L = T_I_L_.translation();
+  // Smoke is a function of the path position; the scan spans centimetres of travel.
+  const TrajectoryState x0 = pose(t0);
+  const double s0 = line_.project(x0.p_G_I + x0.R_G_I * t_I_L, s_hint_);
+  s_hint_ = s0;
+  const Eigen::Vector3d tangent = line_.at(s0).tangent();
+  const double beta0 = smoke_.lidar_beta(s0);
+  // Each point is taken from the pose at its own time (real motion distortion). Poses are
+  // evaluated at kKnots instants across the scan and interpolated (slerp / linear): at robot
+  // speeds the interpolation error is below 1e-6 m.
+  constexpr int kKnots = 20;
+  std::array<Eigen::Quaterniond, kKnots + 1> q;
+  std::array<Eigen::Vector3d, kKnots + 1> pk;
+  for (int k = 0; k <= kKnots; ++k) {
+    const TrajectoryState xk = k == 0 ? x0 : pose(t0 + period * k / kKnots);
+    q[static_cast<std::size_t>(k)] = Eigen::Quaterniond(xk.R_G_I);
+    pk[static_cast<std::size_t>(k)] = xk.p_G_I;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double dt = period * i / n;
+    const int ring = i % model_.lines;
+    const Eigen::Vector3d d_L = beam_direction(t0 + dt, ring);
+    const double f = dt / period * kKnots;
+    const auto j = static_cast<std::size_t>(std::min(kKnots - 1, static_cast<int>(f)));
+    const double a = f - static_cast<double>(j);
+    const Eigen::Matrix3d R = q[j].slerp(a, q[j + 1]).toRotationMatrix();
+    const Eigen::Vector3d p_G = (1.0 - a) * pk[j] + a * pk[j + 1];
+    const Eigen::Vector3d origin = p_G + R * t_I_L;
+    const Eigen::Vector3d dir = R * (R_I_L * d_L);
+    ++st.beams;
+    RayHit hit;
+    const bool has_hit = world_.intersect(origin, dir, model_.max_range_m, hit);
+    const double surface = has_hit ? hit.range : model_.max_range_m;
+    double range = -1.0;
+    float intensity = 0.0f;
+    // Smoke: the first scattering event lies at an exponential distance of rate β_lidar; a
+    // fraction of those scatterings echo back strongly enough to be detected (false points).
+    if (beta0 > 0.0) {
+      const double scatter = -std::log(std::max(1e-300, 1.0 - rng_.uniform())) / beta0;
+      const bool echoes = rng_.uniform() < model_.false_return_prob;
+      if (scatter < surface && scatter > model_.min_range_m && echoes) {
+        range = scatter;
+        intensity = static_cast<float>(3.0 + 10.0 * rng_.uniform());
+        ++st.smoke_returns;
+      }
+    }
+    if (range < 0.0 && has_hit && hit.range > model_.min_range_m) {
+      const double rho = world_.albedo(hit);
+      const double cos_i = std::abs(hit.normal.dot(dir));
+      const double ds_per_m = dir.dot(tangent);
+      const double two_way = std::exp(-2.0 * smoke_.optical_depth(s0, ds_per_m, hit.range, true));
+      const double r = std::max(hit.range, 1.0);
+      if (rho * cos_i * two_way / (r * r) >= model_.detect_threshold) {
+        range = hit.range;
+        intensity = static_cast<float>(std::clamp(255.0 * rho * cos_i * two_way, 1.0, 255.0));
+        ++st.wall_returns;
+      }
+    }
+    if (range < 0.0) {
+      ++st.lost;
+      continue;
+    }
+    if (!noiseless_) range += rng_.normal(range_sigma_);
+    LidarPoint p;
+    p.p_L = (range * d_L).cast<float>();
+    p.intensity = intensity;
+    p.time_offset = static_cast<float>(dt);
+    p.ring = static_cast<std::uint16_t>(ring);
+    out.points.push_back(p);
+  }
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace fire_livwo

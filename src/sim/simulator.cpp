@@ -1,0 +1,142 @@
+// The simulator's stream (see simulator.hpp).
+#include <fire_livwo/sim/simulator.hpp>
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <fire_livwo/sim/camera_model.hpp>
+#include <fire_livwo/sim/imu_model.hpp>
+#include <fire_livwo/sim/lidar_model.hpp>
+#include <fire_livwo/sim/radar_model.hpp>
+#include <fire_livwo/sim/wheel_model.hpp>
+
+namespace fire_livwo {
+
+struct Simulator::Impl {
+  Scenario scenario;
+  SimulatorOptions options;
+  Trajectory trajectory;
+  World world;
+  SmokeField smoke;
+  ImuSimulator imu;
+  LidarSimulator lidar;
+  RadarSimulator radar;
+  CameraSimulator camera;
+  WheelSimulator wheel;
+  std::array<double, 5> rate{};
+  std::array<long, 5> index{};
+  std::array<bool, 5> enabled{};
+  std::vector<ConditionSample> conditions;
+  double last_mean_t = 1.0;
+  double last_t = 0.0;
+
+  explicit Impl(const Scenario& sc, SimulatorOptions opt)
+      : scenario(sc),
+        options(opt),
+        trajectory(scenario),
+        world(scenario),
+        smoke(scenario.smoke),
+        imu(scenario),
+        lidar(scenario, world, smoke, trajectory.centre_line()),
+        radar(scenario, world),
+        camera(scenario, world, smoke, trajectory.centre_line()),
+        wheel(scenario) {
+    rate = {scenario.imu.rate_hz, scenario.lidar.rate_hz, scenario.radar.rate_hz,
+            scenario.camera.rate_hz, scenario.wheel.rate_hz};
+    enabled = {opt.imu, opt.lidar, opt.radar, opt.camera, opt.wheel};
+  }
+
+  /// Stamp of the k-th measurement of sensor j (no drift: k/rate).
+  [[nodiscard]] double stamp(std::size_t j, long k) const {
+    return static_cast<double>(k) / rate[j];
+  }
+  [[nodiscard]] bool in_range(std::size_t j, long k) const {
+    const double end = stamp(j, k) + (j == 1 ? 1.0 / rate[j] : 0.0);  // a scan must finish
+    return end <= trajectory.duration() + 1e-9;
+  }
+};
+
+Simulator::Simulator(const Scenario& scenario, SimulatorOptions options)
+    : impl_(std::make_unique<Impl>(scenario, options)) {}
+Simulator::~Simulator() = default;
+
+bool Simulator::next(Measurement& m) {
+  Impl& s = *impl_;
+  std::size_t best = 5;
+  double best_t = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < 5; ++j) {
+    if (!s.enabled[j] || !s.in_range(j, s.index[j])) continue;
+    const double t = s.stamp(j, s.index[j]);
+    if (t < best_t) best_t = t, best = j;
+  }
+  if (best == 5) return false;
+  ++s.index[best];
+  s.last_t = best_t;
+  const Trajectory& traj = s.trajectory;
+  switch (best) {
+    case 0:
+      m = s.imu.sample(traj.at(best_t));
+      break;
+    case 1: {
+      LidarScanStats st;
+      m = s.lidar.scan(
+          best_t, [&traj](double t) { return traj.at(t); }, &st);
+      ConditionSample c;
+      c.t = best_t;
+      const TrajectoryState x = traj.at(best_t);
+      c.s = x.s;
+      c.section = traj.centre_line().at(x.s).section;
+      c.beta_per_m = s.smoke.beta(x.s);
+      c.camera_mean_transmittance = s.last_mean_t;
+      c.clutter_10m = s.world.clutter_near(x.s, 5.0);
+      c.lidar_wall_returns = st.wall_returns;
+      c.lidar_smoke_returns = st.smoke_returns;
+      c.wheel_slip = s.wheel.slip_at(x.s);
+      s.conditions.push_back(c);
+      break;
+    }
+    case 2:
+      m = s.radar.scan(traj.at(best_t));
+      break;
+    case 3: {
+      CameraTruth truth;
+      m = s.camera.render(traj.at(best_t), &truth);
+      s.last_mean_t = truth.mean_transmittance;
+      break;
+    }
+    default:
+      m = s.wheel.measure(traj.at(best_t));
+      break;
+  }
+  return true;
+}
+
+double Simulator::duration() const { return impl_->trajectory.duration(); }
+double Simulator::progress() const {
+  return std::min(1.0, impl_->last_t / std::max(1e-9, impl_->trajectory.duration()));
+}
+const Scenario& Simulator::scenario() const { return impl_->scenario; }
+const World& Simulator::world() const { return impl_->world; }
+const Trajectory& Simulator::trajectory() const { return impl_->trajectory; }
+const SmokeField& Simulator::smoke() const { return impl_->smoke; }
+const std::vector<ConditionSample>& Simulator::conditions() const { return impl_->conditions; }
+std::size_t Simulator::camera_rays() const { return impl_->camera.rays_cast(); }
+
+std::vector<ControlPoint> Simulator::control_points() const {
+  std::vector<ControlPoint> out;
+  const int n = impl_->scenario.control_points;
+  const double L = impl_->trajectory.centre_line().length();
+  for (int i = 0; i < n; ++i) {
+    ControlPoint c;
+    c.id = i;
+    c.s = L * i / (n - 1);
+    c.t = impl_->trajectory.time_at_s(c.s);
+    if (i == 0) c.t = 0.0;
+    c.p_G = impl_->trajectory.at(c.t).p_G_I;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace fire_livwo

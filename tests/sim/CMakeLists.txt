@@ -1,0 +1,6 @@
+if(NOT TARGET fire_livwo::sim)
+  return()
+endif()
+fire_livwo_add_test(test_sim_scenario SOURCES test_scenario.cpp LIBS fire_livwo::sim)
+fire_livwo_add_test(test_sim_trajectory SOURCES test_trajectory.cpp LIBS fire_livwo::sim)
+fire_livwo_add_test(test_sim_sensor_models SOURCES test_sensor_models.cpp LIBS fire_livwo::sim)

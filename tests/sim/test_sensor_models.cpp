@@ -1,0 +1,281 @@
+// Each sensor model against an analytic expectation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fire_livwo/sim/camera_model.hpp>
+#include <fire_livwo/sim/lidar_model.hpp>
+#include <fire_livwo/sim/radar_model.hpp>
+#include <fire_livwo/sim/simulator.hpp>
+#include <fire_livwo/sim/wheel_model.hpp>
+
+namespace fire_livwo {
+namespace {
+
+/// A large wall plane x = x0 facing −x.
+World plane_world(double x0) {
+  TriangleMesh m;
+  const auto a = m.add_vertex({x0, -50, -50}, 0), b = m.add_vertex({x0, 50, -50}, 0),
+             c = m.add_vertex({x0, 50, 50}, 0), d = m.add_vertex({x0, -50, 50}, 0);
+  m.add_triangle(a, b, c, Material::kWall, WallTexture::kRich);
+  m.add_triangle(a, c, d, Material::kWall, WallTexture::kRich);
+  return World(std::move(m));
+}
+
+TrajectoryState still_at_origin() {
+  TrajectoryState x;
+  return x;
+}
+
+/// Image contrast: standard deviation of 4×4 block means (insensitive to pixel noise).
+double contrast(const Image& img) {
+  std::vector<double> blocks;
+  for (int r = 0; r + 4 <= img.height; r += 4) {
+    for (int c = 0; c + 4 <= img.width; c += 4) {
+      double sum = 0.0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) sum += img.at(r + i, c + j);
+      blocks.push_back(sum / 16.0);
+    }
+  }
+  const double mean =
+      std::accumulate(blocks.begin(), blocks.end(), 0.0) / static_cast<double>(blocks.size());
+  double s = 0.0;
+  for (double b : blocks) s += (b - mean) * (b - mean);
+  return std::sqrt(s / static_cast<double>(blocks.size()));
+}
+
+TEST(Lidar, RangeOnKnownPlane) {
+  Scenario sc = resolve_scenario("corridor");
+  const World world = plane_world(5.0);
+  const SmokeField clear;
+  const CentreLine line(sc);
+  const Eigen::Vector3d o = sc.calibration.T_I_L.translation();
+  const Eigen::Matrix3d R_I_L = sc.calibration.T_I_L.linear();
+  for (bool noiseless : {true, false}) {
+    sc.noiseless = noiseless;
+    LidarSimulator lidar(sc, world, clear, line);
+    LidarScanStats st;
+    const LidarScan scan = lidar.scan(
+        0.0, [](double) { return still_at_origin(); }, &st);
+    ASSERT_GT(scan.points.size(), 0.9 * sc.lidar.points_per_scan);
+    double sum2 = 0.0;
+    for (const auto& p : scan.points) {
+      const Eigen::Vector3d d = (R_I_L * p.p_L.cast<double>()).normalized();
+      const double expected = (5.0 - o.x()) / d.x();
+      const double err = p.p_L.cast<double>().norm() - expected;
+      if (noiseless) {
+        EXPECT_NEAR(err, 0.0, 2e-4);
+      }
+      sum2 += err * err;
+      EXPECT_GE(p.time_offset, 0.0f);
+      EXPECT_LT(p.time_offset, 0.1f);
+      EXPECT_LT(p.ring, sc.lidar.lines);
+    }
+    const double rms = std::sqrt(sum2 / static_cast<double>(scan.points.size()));
+    if (!noiseless) {
+      EXPECT_NEAR(rms, 0.02, 0.002);
+    }
+  }
+}
+
+TEST(Lidar, PatternCoversTheFieldOfViewAndNeverRepeats) {
+  const Scenario sc = resolve_scenario("corridor");
+  const World world = plane_world(5.0);
+  const SmokeField clear;
+  const CentreLine line(sc);
+  LidarSimulator lidar(sc, world, clear, line);
+  double max_az = 0.0, max_el = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d d = lidar.beam_direction(i * 1e-5, i % 6);
+    max_az = std::max(max_az, std::abs(std::atan2(d.y(), d.x())));
+    max_el = std::max(max_el, std::abs(std::asin(d.z())));
+  }
+  EXPECT_NEAR(2 * max_az, sc.lidar.fov_horizontal_rad, 0.02);
+  EXPECT_NEAR(2 * max_el, sc.lidar.fov_vertical_rad, 0.02);
+  EXPECT_GT((lidar.beam_direction(0.01, 0) - lidar.beam_direction(0.11, 0)).norm(), 1e-3);
+}
+
+TEST(Camera, TransmittanceAtKnownDepthIsExpMinusBetaD) {
+  Scenario sc = resolve_scenario("corridor");
+  sc.noiseless = true;
+  sc.camera.gain = 1.0;  // keep J·t + A·(1 − t) below saturation
+  const World world = plane_world(4.0);
+  const CentreLine line(sc);
+  const double beta = 0.35;
+  const SmokeField smoke = SmokeField::uniform(beta, 0.7);
+  const SmokeField clear;
+  CameraSimulator cam_smoke(sc, world, smoke, line), cam_clear(sc, world, clear, line);
+  CameraTruth truth, truth_clear;
+  const Image I = cam_smoke.render(still_at_origin(), &truth);
+  const Image J = cam_clear.render(still_at_origin(), &truth_clear);
+  ASSERT_TRUE(I.valid());
+  const auto& K = sc.calibration.camera;
+  const Eigen::Vector3d o = sc.calibration.T_I_C.translation();
+  // The principal ray is the optical axis = body x: depth to the plane is 4 − o_x.
+  const std::size_t centre = static_cast<std::size_t>(std::lround(K.cy)) * K.width +
+                             static_cast<std::size_t>(std::lround(K.cx));
+  EXPECT_NEAR(truth.depth[centre], 4.0 - o.x(), 1e-3);
+  EXPECT_NEAR(truth.transmittance[centre], std::exp(-beta * (4.0 - o.x())), 1e-5);
+  const double A = 0.7 * sc.camera.gain;
+  int checked = 0;
+  for (std::size_t i = 0; i < truth.depth.size(); i += 97) {
+    const double t = std::exp(-beta * truth.depth[i]);
+    EXPECT_NEAR(truth.transmittance[i], t, 1e-5);
+    // eq. (13): I = J·t + A·(1 − t), up to 8-bit rounding of both images.
+    EXPECT_NEAR(I.data[i], J.data[i] * t + 255.0 * A * (1.0 - t), 1.0 + t * 0.5);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Smoke, OpticalDepthOfAZoneMatchesNumericIntegral) {
+  const SmokeField f({SmokeZone{5.0, 25.0, 12.0, 0.9, 0.7, 0.6}});
+  for (double k : {1.0, 0.6, -0.8, 0.0}) {
+    for (double s0 : {2.0, 10.0, 20.0}) {
+      double tau = 0.0;
+      const int n = 20000;
+      const double r = 12.0;
+      for (int i = 0; i < n; ++i) tau += f.beta(s0 + k * (i + 0.5) * r / n) * r / n;
+      EXPECT_NEAR(f.optical_depth(s0, k, r), tau, 1e-4 + 1e-4 * tau) << "k=" << k << " s0=" << s0;
+      EXPECT_NEAR(f.optical_depth(s0, k, r, true), 0.6 * tau, 1e-4 + 1e-4 * tau);
+    }
+  }
+  EXPECT_DOUBLE_EQ(f.beta(12.0), 0.9);
+  EXPECT_DOUBLE_EQ(f.beta(4.0), 0.0);
+}
+
+TEST(Radar, DopplerOfStaticPointsIsMinusUDotV) {
+  Scenario sc = resolve_scenario("room");
+  sc.noiseless = true;
+  const Trajectory traj(sc);
+  const World world(sc);
+  RadarSimulator radar(sc, world);
+  int n = 0;
+  for (double t : {4.0, 12.0, 20.0}) {
+    const TrajectoryState x = traj.at(t);
+    ASSERT_GT(x.v_G.norm(), 0.1);
+    const Eigen::Vector3d v_R = radar_velocity(x, sc.calibration.T_I_R);
+    RadarScanStats st;
+    const RadarScan scan = radar.scan(x, &st);
+    EXPECT_EQ(st.false_alarms, 0);
+    for (const auto& p : scan.points) {
+      const Eigen::Vector3d u = p.p_R.cast<double>().normalized();
+      EXPECT_NEAR(p.doppler, -u.dot(v_R), 1e-5);
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 50);
+}
+
+TEST(Radar, NoisyScanIsSparseWithFalseAlarmsAndGhosts) {
+  const Scenario sc = resolve_scenario("mine");
+  const Trajectory traj(sc);
+  const World world(sc);
+  RadarSimulator radar(sc, world);
+  int points = 0, ghosts = 0, alarms = 0;
+  for (int k = 0; k < 20; ++k) {
+    RadarScanStats st;
+    points += static_cast<int>(radar.scan(traj.at(30.0 + k * 0.08), &st).points.size());
+    ghosts += st.ghosts;
+    alarms += st.false_alarms;
+  }
+  EXPECT_GT(points / 20, 30);
+  EXPECT_LT(points / 20, 600);
+  EXPECT_GT(ghosts, 0);
+  EXPECT_EQ(alarms, 20 * sc.radar.false_alarms_per_scan);
+}
+
+TEST(Wheel, TwistEqualsBodyVelocityAtLeverArm) {
+  Scenario sc = resolve_scenario("room");
+  sc.noiseless = true;
+  sc.calibration.p_I_W = Eigen::Vector3d(-0.2, 0.0, -0.35);
+  const Trajectory traj(sc);
+  WheelSimulator wheel(sc);
+  for (double t = 0.0; t < traj.duration(); t += 0.77) {
+    const TrajectoryState x = traj.at(t);
+    const WheelTwist w = wheel.measure(x);
+    // Velocity of the point p_I_W: v_I + ω × p_I_W, expressed in W.
+    const Eigen::Vector3d v_point =
+        x.R_G_I.transpose() * x.v_G + x.omega_I.cross(sc.calibration.p_I_W);
+    const Eigen::Vector3d v_W = sc.calibration.R_I_W.transpose() * v_point;
+    EXPECT_NEAR(w.v_W.x(), v_W.x(), 1e-12);
+    EXPECT_NEAR(v_W.y(), 0.0, 5e-3);  // the true motion is (nearly) non-holonomic there
+    EXPECT_EQ(w.v_W.y(), 0.0);
+    ASSERT_TRUE(w.yaw_rate.has_value());
+    EXPECT_NEAR(*w.yaw_rate, x.omega_I.z(), 1e-12);
+  }
+}
+
+TEST(Wheel, ScaleErrorAndSlip) {
+  Scenario sc = resolve_scenario("mine");
+  const Trajectory traj(sc);
+  WheelSimulator wheel(sc);
+  const double t_cruise = traj.time_at_s(100.0);
+  const double t_slip = traj.time_at_s(157.0);
+  double r_cruise = 0.0, r_slip = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const TrajectoryState a = traj.at(t_cruise + 0.02 * k), b = traj.at(t_slip + 0.02 * k);
+    r_cruise += wheel.measure(a).v_W.x() /
+                true_wheel_velocity(a, sc.calibration.R_I_W, sc.calibration.p_I_W).x();
+    r_slip += wheel.measure(b).v_W.x() /
+              true_wheel_velocity(b, sc.calibration.R_I_W, sc.calibration.p_I_W).x();
+  }
+  EXPECT_NEAR(r_cruise / 200, sc.wheel.scale, 0.01);
+  EXPECT_NEAR(r_slip / 200, sc.wheel.scale * (1.0 + sc.slip[0].slip_ratio), 0.01);
+}
+
+TEST(Smoke, FewerLidarWallPointsAndLowerImageContrast) {
+  const Scenario sc = resolve_scenario("smoke");
+  const Trajectory traj(sc);
+  const World world(sc);
+  const SmokeField smoke(sc.smoke);
+  LidarSimulator lidar(sc, world, smoke, traj.centre_line());
+  CameraSimulator cam(sc, world, smoke, traj.centre_line());
+  auto pose = [&traj](double t) { return traj.at(t); };
+  const double t_clear = traj.time_at_s(3.0), t_smoke = traj.time_at_s(15.0);
+  LidarScanStats clear_st, smoke_st;
+  lidar.scan(t_clear, pose, &clear_st);
+  lidar.scan(t_smoke, pose, &smoke_st);
+  EXPECT_LT(smoke_st.wall_returns, 0.6 * clear_st.wall_returns);
+  EXPECT_GT(smoke_st.smoke_returns, 0.05 * smoke_st.beams);
+  EXPECT_EQ(clear_st.smoke_returns, 0);
+  CameraTruth tc, ts;
+  const Image ic = cam.render(traj.at(t_clear), &tc);
+  const Image is = cam.render(traj.at(t_smoke), &ts);
+  EXPECT_GT(tc.mean_transmittance, 0.75);  // it looks into the smoke ahead
+  EXPECT_LT(ts.mean_transmittance, 0.2);
+  EXPECT_LT(contrast(is), 0.5 * contrast(ic));
+}
+
+TEST(Simulator, StreamIsTimeOrderedCompleteAndDeterministic) {
+  const Scenario sc = resolve_scenario("corridor");
+  Simulator a(sc), b(sc);
+  Measurement ma, mb;
+  double last = -1.0;
+  std::array<int, 5> count{};
+  while (a.next(ma)) {
+    ASSERT_TRUE(b.next(mb));
+    ASSERT_EQ(ma.index(), mb.index());
+    ASSERT_GE(stamp_of(ma), last);
+    last = stamp_of(ma);
+    ++count[ma.index()];
+    if (const auto* s = std::get_if<LidarScan>(&ma)) {
+      const auto& s2 = std::get<LidarScan>(mb);
+      ASSERT_EQ(s->points.size(), s2.points.size());
+      for (std::size_t i = 0; i < s->points.size(); i += 101) {
+        ASSERT_EQ(s->points[i].p_L, s2.points[i].p_L);
+      }
+    }
+    if (count[1] > 30) break;  // a few seconds are enough
+  }
+  EXPECT_GT(count[0], 500);
+  EXPECT_GT(count[2], 30);
+  EXPECT_GT(count[3], 25);
+  EXPECT_GE(count[4], 150);
+}
+
+}  // namespace
+}  // namespace fire_livwo
