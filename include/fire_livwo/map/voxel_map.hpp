@@ -1,0 +1,496 @@
+#pragma once
+/// @file The adaptive octree voxel map (VoxelMap, Yuan et al. 2022; FAST-LIVO2 `voxel_map.cpp`;
+/// paper §V-A: one map for LiDAR and radar points, root voxel 0.5 m).
+///
+/// Root voxels live in a hash map keyed by their integer coordinates (voxel_key.hpp). Each holds an
+/// octree that splits a node while its points are not planar (down to max_layer); planar leaves
+/// carry a plane Π = (n, q, Σ_{n,q}) refitted every refit_every_points new points and frozen at
+/// max_points_per_node. find_plane() associates a point with the most likely plane of its root
+/// voxel, or — when none passes the gate — of the neighbouring voxels across the faces it is close
+/// to. update_local_map() keeps memory bounded by dropping voxels far from the robot.
+///
+/// Thread safety: const member functions (find_plane, export, stats) may run concurrently with
+/// each other; nothing may run concurrently with a non-const one.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <fire_livwo/map/detail/octree_node.hpp>
+#include <fire_livwo/map/map_point.hpp>
+#include <fire_livwo/map/plane.hpp>
+#include <fire_livwo/map/plane_match.hpp>
+#include <fire_livwo/map/point_noise.hpp>
+#include <fire_livwo/map/visual_point_slot.hpp>
+#include <fire_livwo/map/voxel_key.hpp>
+#include <fire_livwo/map/voxel_map_config.hpp>
+
+namespace fire_livwo {
+
+/// Outcome of an insertion: how many points went in and why the others did not.
+struct InsertResult {
+  std::size_t inserted = 0;              ///< stored in a node
+  std::size_t dropped_non_finite = 0;    ///< NaN/Inf position or covariance (or sensor point)
+  std::size_t dropped_zero_range = 0;    ///< closer than min_range_m to the sensor (insert_scan)
+  std::size_t dropped_out_of_range = 0;  ///< a coordinate beyond max_abs_coordinate_m
+  std::size_t skipped_frozen = 0;        ///< valid, but its node is frozen (mature plane)
+
+  /// Points rejected as bad input (non-finite, zero range, out of range).
+  std::size_t dropped() const {
+    return dropped_non_finite + dropped_zero_range + dropped_out_of_range;
+  }
+  /// Adds the counts of `o`.
+  InsertResult& operator+=(const InsertResult& o) {
+    inserted += o.inserted;
+    dropped_non_finite += o.dropped_non_finite;
+    dropped_zero_range += o.dropped_zero_range;
+    dropped_out_of_range += o.dropped_out_of_range;
+    skipped_frozen += o.skipped_frozen;
+    return *this;
+  }
+};
+
+/// Outcome of VoxelMap::update_local_map.
+struct SlideResult {
+  bool moved = false;              ///< the local-map centre moved (voxels were checked)
+  std::size_t voxels_removed = 0;  ///< root voxels dropped
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< local-map centre after the call (m)
+};
+
+/// Size figures of the map (for memory monitoring and tests).
+struct VoxelMapStats {
+  std::size_t root_voxels = 0;         ///< root voxels alive
+  std::size_t nodes = 0;               ///< octree nodes alive (roots included)
+  std::size_t node_pool_capacity = 0;  ///< node slots allocated (alive + free), the memory peak
+  std::size_t planes = 0;              ///< planar leaves
+  std::size_t points = 0;              ///< stored points
+  std::size_t voxels_created = 0;      ///< root voxels ever created
+  std::size_t voxels_removed = 0;      ///< root voxels ever dropped by the sliding window
+};
+
+/// A plane as exported by VoxelMap::export_planes: the fit and where it lives.
+struct ExportedPlane {
+  Plane plane;                                            ///< the fit (is_plane is true)
+  VoxelKey voxel;                                         ///< root voxel
+  int layer = 0;                                          ///< octree layer (0 = root)
+  Eigen::Vector3d node_center = Eigen::Vector3d::Zero();  ///< centre of its node (m)
+  double node_half_size_m = 0.0;                          ///< half edge of its node (m)
+};
+
+/// Adaptive octree voxel map with plane uncertainty; see the file comment.
+class VoxelMap {
+ public:
+  /// Builds an empty map. Throws std::invalid_argument (naming the key) on a bad configuration.
+  explicit VoxelMap(const VoxelMapConfig& config = VoxelMapConfig{})
+      : config_(config), gate_(config.gate()) {
+    validate(config_);
+  }
+
+  /// The configuration in use.
+  const VoxelMapConfig& config() const { return config_; }
+
+  /// Inserts one world-frame point with covariance. Non-finite or out-of-range points are
+  /// dropped and counted, never stored.
+  InsertResult insert(const MapPoint& point) {
+    InsertResult r;
+    if (!point.p_G.allFinite() || !point.cov_G.allFinite()) {
+      ++r.dropped_non_finite;
+      return r;
+    }
+    if (point.p_G.cwiseAbs().maxCoeff() > config_.max_abs_coordinate_m) {
+      ++r.dropped_out_of_range;
+      return r;
+    }
+    const VoxelKey key = voxel_key_of(point.p_G, config_.voxel_size_m);
+    auto it = roots_.find(key);
+    if (it == roots_.end()) {
+      const detail::NodeIndex idx = alloc_node();
+      detail::OctreeNode& root = nodes_[static_cast<std::size_t>(idx)];
+      root.center = voxel_center(key, config_.voxel_size_m);
+      root.half_size_m = 0.5 * config_.voxel_size_m;
+      root.layer = 0;
+      it = roots_.emplace(key, RootVoxel{idx, VisualPointSlot{}}).first;
+      ++voxels_created_;
+    }
+    const detail::StoredPoint sp{point.p_G, detail::CompactCovariance::from(point.cov_G),
+                                 point.source};
+    if (insert_into_tree(it->second.node, sp)) {
+      ++r.inserted;
+    } else {
+      ++r.skipped_frozen;
+    }
+    return r;
+  }
+
+  /// Inserts world-frame points with covariance; see insert(const MapPoint&).
+  InsertResult insert(const MapPoint* points, std::size_t count) {
+    InsertResult r;
+    for (std::size_t i = 0; i < count; ++i) r += insert(points[i]);
+    return r;
+  }
+
+  /// Inserts world-frame points with covariance; see insert(const MapPoint&).
+  InsertResult insert(const std::vector<MapPoint>& points) {
+    return insert(points.data(), points.size());
+  }
+
+  /// Inserts a sensor-frame scan: each point p_S gets the covariance of `noise` (LidarNoiseModel
+  /// or RadarNoiseModel, which also sets the source tag), is moved into G with `pose` and its
+  /// covariance propagated (point_noise.hpp). Non-finite points and points closer than
+  /// min_range_m are dropped and counted.
+  template <typename NoiseModel>
+  InsertResult insert_scan(const Eigen::Vector3d* points_S, std::size_t count,
+                           const NoiseModel& noise, const ScanPose& pose) {
+    InsertResult r;
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3d& p_S = points_S[i];
+      if (!p_S.allFinite()) {
+        ++r.dropped_non_finite;
+        continue;
+      }
+      const double range = p_S.norm();
+      if (!(range >= config_.min_range_m) || range == 0.0) {
+        ++r.dropped_zero_range;
+        continue;
+      }
+      r += insert(to_world(p_S, noise.covariance(p_S), pose, NoiseModel::kSource));
+    }
+    return r;
+  }
+
+  /// Inserts a sensor-frame scan; see insert_scan(const Eigen::Vector3d*, ...).
+  template <typename NoiseModel>
+  InsertResult insert_scan(const std::vector<Eigen::Vector3d>& points_S, const NoiseModel& noise,
+                           const ScanPose& pose) {
+    return insert_scan(points_S.data(), points_S.size(), noise, pose);
+  }
+
+  /// Nearest-plane query. Among the planes of the root voxel of `p_G` that pass the gate
+  /// (plane_match.hpp) picks the most likely one; if there is none, does the same over the
+  /// neighbouring root voxels across the faces that `p_G` is within neighbor_margin_m of (and the
+  /// edge/corner voxels between those faces). Returns false (and leaves `match` untouched) when no
+  /// plane passes or the input is not finite. No heap allocation.
+  bool find_plane(const Eigen::Vector3d& p_G, const Eigen::Matrix3d& cov_p_G,
+                  PlaneMatch& match) const {
+    if (!p_G.allFinite() || !cov_p_G.allFinite() ||
+        p_G.cwiseAbs().maxCoeff() > config_.max_abs_coordinate_m) {
+      return false;
+    }
+    const double vs = config_.voxel_size_m;
+    const VoxelKey key = voxel_key_of(p_G, vs);
+    Best best;
+    search_voxel(key, p_G, cov_p_G, best);
+    bool from_neighbor = false;
+    if (best.plane == nullptr && config_.neighbor_margin_m > 0.0) {
+      // Position inside the voxel in metres, compared with a margin in metres (VoxelMap and
+      // FAST-LIVO2 compare voxel-unit coordinates with metre-unit centres here).
+      const Eigen::Vector3d local = p_G - voxel_min_corner(key, vs);
+      const double m = config_.neighbor_margin_m;
+      std::int64_t step[3];
+      for (int a = 0; a < 3; ++a) step[a] = local[a] < m ? -1 : (local[a] > vs - m ? 1 : 0);
+      for (int mask = 1; mask < 8; ++mask) {
+        VoxelKey nk = key;
+        bool usable = true;
+        for (int a = 0; a < 3 && usable; ++a) {
+          if ((mask >> a) & 1) {
+            usable = step[a] != 0;
+            (a == 0 ? nk.x : a == 1 ? nk.y : nk.z) += step[a];
+          }
+        }
+        if (usable) search_voxel(nk, p_G, cov_p_G, best);
+      }
+      from_neighbor = best.plane != nullptr;
+    }
+    if (best.plane == nullptr) return false;
+    match.normal = best.plane->normal;
+    match.center = best.plane->center;
+    match.plane_covariance = best.plane->covariance;
+    match.distance_m = best.distance_m;
+    match.sigma_sq_m2 = best.sigma_sq_m2;
+    match.likelihood = best.likelihood;
+    match.voxel = best.voxel;
+    match.layer = best.layer;
+    match.from_neighbor = from_neighbor;
+    return true;
+  }
+
+  /// Nearest-plane query for a MapPoint; see find_plane(const Eigen::Vector3d&, ...).
+  bool find_plane(const MapPoint& point, PlaneMatch& match) const {
+    return find_plane(point.p_G, point.cov_G, match);
+  }
+
+  /// Sliding local map. When the robot at `p_G_robot` is farther than slide_threshold_m from the
+  /// local-map centre (or on the first call), the centre moves to the robot and every root voxel
+  /// whose centre is more than local_map_half_size_m from it along any axis is dropped and its
+  /// memory returned to the node pool. A non-finite position changes nothing.
+  SlideResult update_local_map(const Eigen::Vector3d& p_G_robot) {
+    SlideResult r;
+    if (!p_G_robot.allFinite()) {
+      r.center = center_;
+      return r;
+    }
+    if (has_center_ && (p_G_robot - center_).norm() <= config_.slide_threshold_m) {
+      r.center = center_;
+      return r;
+    }
+    center_ = p_G_robot;
+    has_center_ = true;
+    r.moved = true;
+    r.center = center_;
+    const double h = config_.local_map_half_size_m;
+    for (auto it = roots_.begin(); it != roots_.end();) {
+      const Eigen::Vector3d c = voxel_center(it->first, config_.voxel_size_m);
+      if ((c - center_).cwiseAbs().maxCoeff() > h) {
+        free_subtree(it->second.node);
+        it = roots_.erase(it);
+        ++r.voxels_removed;
+      } else {
+        ++it;
+      }
+    }
+    voxels_removed_ += r.voxels_removed;
+    return r;
+  }
+
+  /// Removes everything (the configuration and the counters of created/removed voxels stay).
+  void clear() {
+    roots_.clear();
+    nodes_.clear();
+    free_head_ = detail::kNoNode;
+    has_center_ = false;
+  }
+
+  /// Number of root voxels alive.
+  std::size_t num_voxels() const { return roots_.size(); }
+
+  /// True if the root voxel `key` exists.
+  bool contains(const VoxelKey& key) const { return roots_.count(key) != 0; }
+
+  /// The visual-map slot of root voxel `key`, or nullptr if the voxel does not exist.
+  VisualPointSlot* visual_slot(const VoxelKey& key) {
+    auto it = roots_.find(key);
+    return it == roots_.end() ? nullptr : &it->second.visual;
+  }
+  /// The visual-map slot of root voxel `key`, or nullptr if the voxel does not exist.
+  const VisualPointSlot* visual_slot(const VoxelKey& key) const {
+    auto it = roots_.find(key);
+    return it == roots_.end() ? nullptr : &it->second.visual;
+  }
+
+  /// Size figures (walks the whole map: O(nodes)).
+  VoxelMapStats stats() const {
+    VoxelMapStats s;
+    s.root_voxels = roots_.size();
+    s.node_pool_capacity = nodes_.size();
+    s.voxels_created = voxels_created_;
+    s.voxels_removed = voxels_removed_;
+    for_each_leaf([&](const detail::OctreeNode& n, const VoxelKey&) {
+      s.points += n.points.size();
+      if (n.fitted && n.plane.is_plane) ++s.planes;
+    });
+    std::size_t free_nodes = 0;
+    for (detail::NodeIndex i = free_head_; i != detail::kNoNode;
+         i = nodes_[static_cast<std::size_t>(i)].next_free) {
+      ++free_nodes;
+    }
+    s.nodes = nodes_.size() - free_nodes;
+    return s;
+  }
+
+  /// All stored points (position and source).
+  std::vector<ExportedPoint> export_points() const {
+    std::vector<ExportedPoint> out;
+    for_each_leaf([&](const detail::OctreeNode& n, const VoxelKey&) {
+      for (const auto& p : n.points) out.push_back(ExportedPoint{p.p_G, p.source});
+    });
+    return out;
+  }
+
+  /// All planes that find_plane() can return, with their voxel, layer and node.
+  std::vector<ExportedPlane> export_planes() const {
+    std::vector<ExportedPlane> out;
+    for_each_leaf([&](const detail::OctreeNode& n, const VoxelKey& key) {
+      if (n.fitted && n.plane.is_plane) {
+        out.push_back(ExportedPlane{n.plane, key, n.layer, n.center, n.half_size_m});
+      }
+    });
+    return out;
+  }
+
+ private:
+  struct RootVoxel {
+    detail::NodeIndex node;
+    VisualPointSlot visual;
+  };
+  struct Best {
+    const Plane* plane = nullptr;
+    double distance_m = 0.0;
+    double sigma_sq_m2 = 0.0;
+    double likelihood = -1.0;
+    VoxelKey voxel;
+    int layer = 0;
+  };
+
+  detail::OctreeNode& node(detail::NodeIndex i) { return nodes_[static_cast<std::size_t>(i)]; }
+  const detail::OctreeNode& node(detail::NodeIndex i) const {
+    return nodes_[static_cast<std::size_t>(i)];
+  }
+
+  detail::NodeIndex alloc_node() {
+    if (free_head_ != detail::kNoNode) {
+      const detail::NodeIndex i = free_head_;
+      free_head_ = node(i).next_free;
+      node(i) = detail::OctreeNode{};
+      return i;
+    }
+    nodes_.emplace_back();
+    return static_cast<detail::NodeIndex>(nodes_.size() - 1);
+  }
+
+  void free_subtree(detail::NodeIndex root) {
+    free_stack_.clear();
+    free_stack_.push_back(root);
+    while (!free_stack_.empty()) {
+      const detail::NodeIndex i = free_stack_.back();
+      free_stack_.pop_back();
+      for (const detail::NodeIndex c : node(i).children) {
+        if (c != detail::kNoNode) free_stack_.push_back(c);
+      }
+      node(i) = detail::OctreeNode{};  // releases the point buffer
+      node(i).next_free = free_head_;
+      free_head_ = i;
+    }
+  }
+
+  detail::NodeIndex child_of(detail::NodeIndex parent, int octant) {
+    detail::NodeIndex c = node(parent).children[static_cast<std::size_t>(octant)];
+    if (c != detail::kNoNode) return c;
+    c = alloc_node();  // may reallocate nodes_: no references held across this call
+    const detail::OctreeNode& p = node(parent);
+    detail::OctreeNode& n = node(c);
+    n.center = p.child_center(octant);
+    n.half_size_m = 0.5 * p.half_size_m;
+    n.layer = p.layer + 1;
+    node(parent).children[static_cast<std::size_t>(octant)] = c;
+    return c;
+  }
+
+  /// Adds a point to the tree under `idx`; false if it lands in a frozen node.
+  bool insert_into_tree(detail::NodeIndex idx, const detail::StoredPoint& sp) {
+    while (node(idx).split) idx = child_of(idx, node(idx).octant_of(sp.p_G));
+    detail::OctreeNode& n = node(idx);
+    if (n.frozen) return false;
+    n.points.push_back(sp);
+    ++n.new_points;
+    const auto count = static_cast<int>(n.points.size());
+    const bool due = n.fitted ? (n.new_points >= config_.refit_every_points ||
+                                 count >= config_.max_points_per_node)
+                              : count > config_.min_points_to_fit;
+    if (due) refit(idx);
+    freeze_if_full(idx);
+    return true;
+  }
+
+  void freeze_if_full(detail::NodeIndex idx) {
+    detail::OctreeNode& n = node(idx);
+    if (!n.split && static_cast<int>(n.points.size()) >= config_.max_points_per_node) {
+      n.frozen = true;
+      n.points.shrink_to_fit();
+    }
+  }
+
+  void refit(detail::NodeIndex idx) {
+    detail::OctreeNode& n = node(idx);
+    n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity_max_min_eigenvalue_m2);
+    n.fitted = true;
+    n.new_points = 0;
+    if (!n.plane.is_plane && n.layer < config_.max_layer) split(idx);
+  }
+
+  /// Turns a non-planar node into an inner node; its points move to the children, which are
+  /// fitted (and split further) when they hold enough points. VoxelMap drops the points of a node
+  /// whose plane turns non-planar on a refit; here they are kept.
+  void split(detail::NodeIndex idx) {
+    std::vector<detail::StoredPoint> pts;
+    pts.swap(node(idx).points);
+    node(idx).split = true;
+    node(idx).plane.is_plane = false;
+    for (const auto& p : pts) {
+      const detail::NodeIndex c = child_of(idx, node(idx).octant_of(p.p_G));
+      node(c).points.push_back(p);
+      ++node(c).new_points;
+    }
+    for (std::size_t o = 0; o < 8; ++o) {
+      const detail::NodeIndex c = node(idx).children[o];
+      if (c == detail::kNoNode) continue;
+      if (static_cast<int>(node(c).points.size()) > config_.min_points_to_fit) refit(c);
+      freeze_if_full(c);
+    }
+  }
+
+  void search_voxel(const VoxelKey& key, const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
+                    Best& best) const {
+    const auto it = roots_.find(key);
+    if (it != roots_.end()) search_node(it->second.node, key, p, cov, best);
+  }
+
+  void search_node(detail::NodeIndex idx, const VoxelKey& key, const Eigen::Vector3d& p,
+                   const Eigen::Matrix3d& cov, Best& best) const {
+    const detail::OctreeNode& n = node(idx);
+    if (n.split) {
+      for (const detail::NodeIndex c : n.children) {
+        if (c != detail::kNoNode) search_node(c, key, p, cov, best);
+      }
+      return;
+    }
+    double d = 0.0, s2 = 0.0;
+    if (!n.fitted || !gate_plane(n.plane, p, cov, gate_, d, s2)) return;
+    const double like = match_likelihood(d, s2);
+    if (like > best.likelihood) {
+      best.plane = &n.plane;
+      best.distance_m = d;
+      best.sigma_sq_m2 = s2;
+      best.likelihood = like;
+      best.voxel = key;
+      best.layer = n.layer;
+    }
+  }
+
+  /// Calls f(leaf, root key) for every leaf (node that is not split) of every root voxel.
+  template <typename F>
+  void for_each_leaf(F&& f) const {
+    std::vector<detail::NodeIndex> stack;
+    for (const auto& kv : roots_) {
+      stack.push_back(kv.second.node);
+      while (!stack.empty()) {
+        const detail::NodeIndex i = stack.back();
+        stack.pop_back();
+        const detail::OctreeNode& n = node(i);
+        if (n.split) {
+          for (const detail::NodeIndex c : n.children) {
+            if (c != detail::kNoNode) stack.push_back(c);
+          }
+        } else {
+          f(n, kv.first);
+        }
+      }
+    }
+  }
+
+  VoxelMapConfig config_;
+  MatchGate gate_;
+  std::unordered_map<VoxelKey, RootVoxel, VoxelKeyHash> roots_;
+  std::vector<detail::OctreeNode> nodes_;
+  detail::NodeIndex free_head_ = detail::kNoNode;
+  std::vector<detail::NodeIndex> free_stack_;
+  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  bool has_center_ = false;
+  std::size_t voxels_created_ = 0;
+  std::size_t voxels_removed_ = 0;
+};
+
+}  // namespace fire_livwo

@@ -1,0 +1,90 @@
+#pragma once
+/// @file Configuration of the VoxelMap, with units in the key names and a validation function.
+///
+/// Defaults follow the paper (§V-A: root voxel 0.5 m) and FAST-LIVO2's avia.yaml / VoxelMap
+/// (max_layer 2, 5 points to initialise a node, refit every 5 points, freeze at 50, λ0 < 0.0025 m²,
+/// 3σ gate, local map of ±100 voxels moved every 8 m); see docs/map.md.
+
+#include <cmath>
+
+#include <fire_livwo/map/detail/require.hpp>
+#include <fire_livwo/map/plane_match.hpp>
+
+namespace fire_livwo {
+
+/// VoxelMap parameters. Every key names its unit (`_m`, `_m2`) or is a count / factor.
+struct VoxelMapConfig {
+  /// Edge of a root voxel (m). Octree layer l has nodes of edge voxel_size_m / 2^l.
+  double voxel_size_m = 0.5;
+  /// Deepest octree layer (0 = root only). 2 gives 0.5 / 0.25 / 0.125 m nodes.
+  int max_layer = 2;
+  /// A node is first fitted (plane test, split) when it holds more than this many points.
+  int min_points_to_fit = 5;
+  /// A fitted node is refitted after this many new points (incremental refit).
+  int refit_every_points = 5;
+  /// A node freezes (stops accepting points, plane fixed) when it holds this many points.
+  int max_points_per_node = 50;
+  /// Planarity: λ0 (variance along the normal) below this (m²).
+  double planarity_max_min_eigenvalue_m2 = 0.0025;
+  /// Match gate: |d| < gate_sigma_k · σ.
+  double gate_sigma_k = 3.0;
+  /// Match gate: in-plane distance ≤ gate_radius_k · √λ_max.
+  double gate_radius_k = 3.0;
+  /// Neighbour-voxel fallback: a point within this distance (m) of a face of its root voxel also
+  /// searches the voxel(s) across that face (and the edge/corner voxels between such faces).
+  /// Must lie in [0, voxel_size_m / 2]. Default: a quarter voxel.
+  double neighbor_margin_m = 0.125;
+  /// Sliding local map: root voxels whose centre is farther than this (m, per axis) from the
+  /// local-map centre are dropped (FAST-LIVO2: 100 voxels).
+  double local_map_half_size_m = 50.0;
+  /// Sliding local map: the centre moves to the robot when it is this far (m) from it.
+  double slide_threshold_m = 8.0;
+  /// Points closer than this to their sensor are dropped as zero-range returns (m).
+  double min_range_m = 0.01;
+  /// Points with any |coordinate| beyond this (m) are dropped as out of range (also keeps voxel
+  /// keys far from integer overflow).
+  double max_abs_coordinate_m = 1.0e6;
+
+  /// The match gate these settings describe.
+  MatchGate gate() const { return MatchGate{gate_sigma_k, gate_radius_k}; }
+};
+
+/// Throws std::invalid_argument naming the offending key and its value
+/// (e.g. "VoxelMapConfig.voxel_size_m = -1: must be finite and > 0").
+inline void validate(const VoxelMapConfig& c) {
+  constexpr const char* kOwner = "VoxelMapConfig";
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  detail::require(positive(c.voxel_size_m), kOwner, "voxel_size_m", c.voxel_size_m,
+                  "must be finite and > 0");
+  detail::require(c.max_layer >= 0 && c.max_layer <= 8, kOwner, "max_layer", c.max_layer,
+                  "must be in [0, 8]");
+  detail::require(c.min_points_to_fit >= 3, kOwner, "min_points_to_fit", c.min_points_to_fit,
+                  "must be >= 3");
+  detail::require(c.refit_every_points >= 1, kOwner, "refit_every_points", c.refit_every_points,
+                  "must be >= 1");
+  detail::require(c.max_points_per_node > c.min_points_to_fit, kOwner, "max_points_per_node",
+                  c.max_points_per_node, "must be > min_points_to_fit");
+  detail::require(positive(c.planarity_max_min_eigenvalue_m2), kOwner,
+                  "planarity_max_min_eigenvalue_m2", c.planarity_max_min_eigenvalue_m2,
+                  "must be finite and > 0");
+  detail::require(positive(c.gate_sigma_k), kOwner, "gate_sigma_k", c.gate_sigma_k,
+                  "must be finite and > 0");
+  detail::require(positive(c.gate_radius_k), kOwner, "gate_radius_k", c.gate_radius_k,
+                  "must be finite and > 0");
+  detail::require(std::isfinite(c.neighbor_margin_m) && c.neighbor_margin_m >= 0.0 &&
+                      c.neighbor_margin_m <= 0.5 * c.voxel_size_m,
+                  kOwner, "neighbor_margin_m", c.neighbor_margin_m,
+                  "must be in [0, voxel_size_m / 2]");
+  detail::require(positive(c.local_map_half_size_m) && c.local_map_half_size_m >= c.voxel_size_m,
+                  kOwner, "local_map_half_size_m", c.local_map_half_size_m,
+                  "must be finite and >= voxel_size_m");
+  detail::require(std::isfinite(c.slide_threshold_m) && c.slide_threshold_m >= 0.0, kOwner,
+                  "slide_threshold_m", c.slide_threshold_m, "must be finite and >= 0");
+  detail::require(std::isfinite(c.min_range_m) && c.min_range_m >= 0.0, kOwner, "min_range_m",
+                  c.min_range_m, "must be finite and >= 0");
+  detail::require(
+      positive(c.max_abs_coordinate_m) && c.max_abs_coordinate_m / c.voxel_size_m < 1.0e15, kOwner,
+      "max_abs_coordinate_m", c.max_abs_coordinate_m, "must be finite, > 0 and < 1e15 voxels");
+}
+
+}  // namespace fire_livwo
