@@ -85,6 +85,13 @@ function(fire_livwo_install_package)
   list(REMOVE_DUPLICATES packages)
   set(FIRE_LIVWO_FIND_DEPENDENCIES "")
   foreach(pkg IN LISTS packages)
+    if(pkg MATCHES "^PCL")
+      # Debian's PCL config pulls VTK, whose config needs the C language and MPI (as at the top of
+      # cmake/FireLivwoDependencies.cmake): prepare both in the consumer before PCL.
+      string(APPEND FIRE_LIVWO_FIND_DEPENDENCIES
+             "if(NOT CMAKE_C_COMPILER_LOADED)\n  enable_language(C)\nendif()\n"
+             "find_package(MPI QUIET COMPONENTS C)\n")
+    endif()
     string(APPEND FIRE_LIVWO_FIND_DEPENDENCIES "find_dependency(${pkg})\n")
   endforeach()
   string(REPLACE ";" " " FIRE_LIVWO_MODULES "${modules}")

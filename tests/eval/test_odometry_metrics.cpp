@@ -1,5 +1,6 @@
 // Odometry scores: AvgErr without alignment, ATE after SE(3) alignment, drift, interpolation and
 // bad input.
+#include <fire_livwo/eval/metrics_json.hpp>
 #include <fire_livwo/eval/odometry_metrics.hpp>
 
 #include <gtest/gtest.h>
@@ -131,4 +132,19 @@ TEST(OdometryMetrics, BadInputNamesTheTrajectoryAndIndex) {
   EXPECT_TRUE(std::isnan(m.avg_err_m));
   EXPECT_TRUE(std::isnan(m.ate_rmse_m));
   EXPECT_EQ(m.poses_matched, 0u);
+}
+
+TEST(MetricsJson, NanIsNullAndNumbersRoundTrip) {
+  const auto gt = curved_path();
+  auto est = gt;
+  for (auto& p : est) p.p_G_I.x() += 0.125;
+  const std::string j =
+      fl::metrics_json_members(fl::evaluate_odometry(est, gt, control_points(gt, 2)));
+  EXPECT_NE(j.find("\"avg_err_m\": 0.125,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"control_points_used\": 2,"), std::string::npos) << j;
+  EXPECT_NE(j.find("{\"id\": 1, \"t\": 3.5, \"error_m\": 0.125}"), std::string::npos) << j;
+  const std::string empty = fl::metrics_json_members(fl::evaluate_odometry({}, gt, {}));
+  EXPECT_NE(empty.find("\"avg_err_m\": null,"), std::string::npos) << empty;
+  EXPECT_EQ(fl::json_number(std::numeric_limits<double>::infinity()), "null");
+  EXPECT_EQ(std::stod(fl::json_number(0.1)), 0.1);
 }
