@@ -37,6 +37,8 @@ TEST(Config, EachBadKeyIsNamedWithItsValue) {
       {"max_points_per_node", "5", [](VoxelMapConfig& c) { c.max_points_per_node = 5; }},
       {"planarity_max_min_eigenvalue_m2", "0",
        [](VoxelMapConfig& c) { c.planarity_max_min_eigenvalue_m2 = 0.0; }},
+      {"planarity_min_mid_to_noise_ratio", "-1",
+       [](VoxelMapConfig& c) { c.planarity_min_mid_to_noise_ratio = -1.0; }},
       {"gate_sigma_k", "-3", [](VoxelMapConfig& c) { c.gate_sigma_k = -3.0; }},
       {"gate_radius_k", "inf",
        [](VoxelMapConfig& c) { c.gate_radius_k = std::numeric_limits<double>::infinity(); }},

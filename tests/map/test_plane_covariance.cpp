@@ -160,5 +160,42 @@ TEST(PlaneCovariance, CollinearPointsAreNotAPlane) {
   EXPECT_FALSE(fit_plane(pts.data(), 2, 0.01).is_plane);
 }
 
+// One LiDAR ring crossing the floor at grazing incidence: range noise along the rays makes the
+// points span the ray direction, and the fitted normal tilts by the elevation angle. The
+// noise-resolved second-axis test rejects it; a real floor patch passes.
+TEST(PlaneCovariance, SingleGrazingRingIsNotAPlane) {
+  LidarNoiseModel lidar;
+  lidar.range_sigma_m = 0.015;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, lidar.range_sigma_m);
+  const Eigen::Vector3d sensor(0.0, 0.0, 1.5);  // floor z = 0, ring at ~6 m
+  std::vector<MapPoint> ring, patch;
+  ScanPose pose;
+  pose.p_G_I = sensor;
+  const double el = -std::atan2(1.5, 6.0);
+  for (int i = 0; i < 20; ++i) {
+    const double az = (-2.0 + 0.2 * i) * detail::kDegToRad;
+    const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const double r = 1.5 / -d.z();
+    const Eigen::Vector3d p_S = (r + g(rng)) * d;
+    ring.push_back(to_world(p_S, lidar.covariance(p_S), pose, PointSource::kLidar));
+  }
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p(1.5 + u(rng), u(rng), 0.0);  // floor patch seen from above
+    const Eigen::Vector3d p_S = p - sensor;
+    const Eigen::Vector3d d = p_S.normalized();
+    const Eigen::Vector3d noisy = p_S + g(rng) * d;
+    patch.push_back(to_world(noisy, lidar.covariance(noisy), pose, PointSource::kLidar));
+  }
+  const Plane loose = fit_plane(ring.data(), ring.size(), 0.0025);
+  ASSERT_TRUE(loose.is_plane);                 // the eigenvalue tests alone accept the ring...
+  EXPECT_GT(std::abs(loose.normal.x()), 0.1);  // ... with a normal tilted by ~ the elevation
+  EXPECT_FALSE(fit_plane(ring.data(), ring.size(), 0.0025, 4.0).is_plane);
+  const Plane floor = fit_plane(patch.data(), patch.size(), 0.0025, 4.0);
+  ASSERT_TRUE(floor.is_plane);
+  EXPECT_GT(std::abs(floor.normal.z()), 0.999);
+}
+
 }  // namespace
 }  // namespace fire_livwo

@@ -45,8 +45,16 @@ inline constexpr double kMinMidToMinRatio = 3.0;
 /// `cov_G`, an Eigen::Matrix3d or detail::CompactCovariance — MapPoint and the map's stored points)
 /// and, when it is planar, propagates the point covariances into Σ_{n,q}. Needs count ≥ 3; with
 /// fewer points the result has is_plane = false.
+///
+/// `min_mid_to_noise_ratio` (0 disables it) adds a third planarity condition: the in-plane spread
+/// along u1 must be resolved above the points' own noise along u1, λ1 > ratio · mean(u1ᵀ C_i u1).
+/// Without it a single LiDAR ring crossing a node at grazing incidence passes: its points span the
+/// ring tangent and, through the range noise, the ray direction, so the "plane" contains the ray
+/// and its normal is tilted by the elevation angle (seen in the corridor test of tests/detect/:
+/// 10–15° tilted floor normals that invent constraints along a featureless corridor).
 template <typename Point>
-inline Plane fit_plane(const Point* points, std::size_t count, double max_min_eigenvalue_m2) {
+inline Plane fit_plane(const Point* points, std::size_t count, double max_min_eigenvalue_m2,
+                       double min_mid_to_noise_ratio = 0.0) {
   Plane plane;
   plane.num_points = static_cast<int>(count);
   if (count < 3) return plane;
@@ -74,6 +82,14 @@ inline Plane fit_plane(const Point* points, std::size_t count, double max_min_ei
   plane.is_plane = es.info() == Eigen::Success && lambda(0) < max_min_eigenvalue_m2 &&
                    lambda(1) > kMinMidToMinRatio * std::max(lambda(0), 0.0) &&
                    lambda(1) - lambda(0) > 1e-14;
+  if (plane.is_plane && min_mid_to_noise_ratio > 0.0) {
+    const Eigen::Vector3d u1 = U.col(1);
+    double noise_u1 = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      noise_u1 += u1.dot(detail::as_matrix(points[i].cov_G) * u1);
+    }
+    plane.is_plane = lambda(1) > min_mid_to_noise_ratio * noise_u1 * inv_n;
+  }
   if (!plane.is_plane) return plane;
 
   const Eigen::Vector3d u0 = U.col(0), u1 = U.col(1), u2 = U.col(2);

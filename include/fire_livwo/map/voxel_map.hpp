@@ -405,7 +405,8 @@ class VoxelMap {
 
   void refit(detail::NodeIndex idx) {
     detail::OctreeNode& n = node(idx);
-    n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity_max_min_eigenvalue_m2);
+    n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity_max_min_eigenvalue_m2,
+                        config_.planarity_min_mid_to_noise_ratio);
     n.fitted = true;
     n.new_points = 0;
     if (!n.plane.is_plane && n.layer < config_.max_layer) split(idx);

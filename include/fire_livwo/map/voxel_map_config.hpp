@@ -26,6 +26,9 @@ struct VoxelMapConfig {
   int max_points_per_node = 50;
   /// Planarity: λ0 (variance along the normal) below this (m²).
   double planarity_max_min_eigenvalue_m2 = 0.0025;
+  /// Planarity: the in-plane spread λ1 must exceed this times the mean point variance along the
+  /// same axis (the plane's second axis is geometry, not range noise; see fit_plane()). 0 disables.
+  double planarity_min_mid_to_noise_ratio = 4.0;
   /// Match gate: |d| < gate_sigma_k · σ.
   double gate_sigma_k = 3.0;
   /// Match gate: in-plane distance ≤ gate_radius_k · √λ_max.
@@ -67,6 +70,10 @@ inline void validate(const VoxelMapConfig& c) {
   detail::require(positive(c.planarity_max_min_eigenvalue_m2), kOwner,
                   "planarity_max_min_eigenvalue_m2", c.planarity_max_min_eigenvalue_m2,
                   "must be finite and > 0");
+  detail::require(std::isfinite(c.planarity_min_mid_to_noise_ratio) &&
+                      c.planarity_min_mid_to_noise_ratio >= 0.0,
+                  kOwner, "planarity_min_mid_to_noise_ratio", c.planarity_min_mid_to_noise_ratio,
+                  "must be finite and >= 0");
   detail::require(positive(c.gate_sigma_k), kOwner, "gate_sigma_k", c.gate_sigma_k,
                   "must be finite and > 0");
   detail::require(positive(c.gate_radius_k), kOwner, "gate_radius_k", c.gate_radius_k,

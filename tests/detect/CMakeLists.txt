@@ -1,0 +1,2 @@
+fire_livwo_add_test(test_detect SOURCES test_geometric_degeneracy.cpp test_degeneracy_scenes.cpp
+                    LIBS fire_livwo::detect fire_livwo::map)
