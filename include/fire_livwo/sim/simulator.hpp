@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include <fire_livwo/sensors/conditions.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 #include <fire_livwo/sim/scenario.hpp>
 #include <fire_livwo/sim/smoke_field.hpp>
@@ -28,19 +29,6 @@ struct ControlPoint {
   double t = 0.0;                                 ///< time the robot passes it [s]
   double s = 0.0;                                 ///< path position [m]
   Eigen::Vector3d p_G = Eigen::Vector3d::Zero();  ///< IMU position in G [m]
-};
-
-/// Ground truth of the conditions at one LiDAR scan (to score degeneracy detectors).
-struct ConditionSample {
-  double t = 0.0;           ///< scan start [s]
-  double s = 0.0;           ///< path position [m]
-  int section = 0;          ///< section index
-  double beta_per_m = 0.0;  ///< visible-light scattering coefficient at the robot [1/m]
-  double camera_mean_transmittance = 1.0;  ///< of the last camera frame (eq. (15)-like)
-  int clutter_10m = 0;                     ///< clutter objects within ±5 m (geometric richness)
-  int lidar_wall_returns = 0;              ///< LiDAR returns off surfaces in this scan
-  int lidar_smoke_returns = 0;             ///< LiDAR false returns off smoke in this scan
-  double wheel_slip = 0.0;                 ///< slip ratio in force
 };
 
 /// Pulls measurements in stamp order (ties: IMU, LiDAR, radar, camera, wheel). A LiDAR scan is

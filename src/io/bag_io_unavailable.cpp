@@ -1,0 +1,27 @@
+// Built when librosbag-storage is missing: the bag classes exist but refuse to work.
+#include <fire_livwo/io/bag_io.hpp>
+
+#include <stdexcept>
+
+namespace fire_livwo {
+namespace {
+[[noreturn]] void unavailable(const std::string& path) {
+  throw std::runtime_error("ROS bag '" + path +
+                           "': fire_livwo was built without librosbag-storage");
+}
+}  // namespace
+
+struct BagWriter::Impl {};
+struct BagReader::Impl {};
+
+BagWriter::BagWriter(const std::string& path, BagTopics) { unavailable(path); }
+void BagWriter::write(const Measurement&) {}
+void BagWriter::close() {}
+BagWriter::~BagWriter() = default;
+
+BagReader::BagReader(const std::string& path, BagTopics) { unavailable(path); }
+BagReader::~BagReader() = default;
+bool BagReader::next(Measurement&) { return false; }
+const BagReadReport& BagReader::report() const { return report_; }
+
+}  // namespace fire_livwo
