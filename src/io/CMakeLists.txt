@@ -8,17 +8,26 @@ endif()
 
 set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp)
 set(FIRE_LIVWO_IO_BAG OFF)
-if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bag_io.cpp")
-  find_package(sensor_msgs QUIET)
-  find_package(nav_msgs QUIET)
-  if(sensor_msgs_FOUND AND nav_msgs_FOUND)
+if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
+  # The message packages are header-only; their catkin configs need genmsg, so look for the
+  # headers directly.
+  find_path(FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR NAMES sensor_msgs/PointCloud2.h nav_msgs/Odometry.h
+            std_msgs/Float64.h)
+  # rosbag_storage's config lists neither rostime nor roscpp_serialization, which the message
+  # code calls directly.
+  find_library(FIRE_LIVWO_ROSTIME_LIBRARY rostime)
+  find_library(FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY roscpp_serialization)
+  find_library(FIRE_LIVWO_CPP_COMMON_LIBRARY cpp_common)
+  if(FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND EXISTS "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}/nav_msgs/Odometry.h"
+     AND EXISTS "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}/std_msgs/Float64.h" AND FIRE_LIVWO_ROSTIME_LIBRARY
+     AND FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY AND FIRE_LIVWO_CPP_COMMON_LIBRARY)
     set(FIRE_LIVWO_IO_BAG ON)
   endif()
 endif()
 if(FIRE_LIVWO_IO_BAG)
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io.cpp)
 else()
-  message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage, sensor_msgs, nav_msgs)")
+  message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage and the sensor_msgs, nav_msgs, std_msgs headers)")
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io_unavailable.cpp)
 endif()
 
@@ -29,6 +38,9 @@ if(FIRE_LIVWO_IO_BAG)
   # Consumers test FIRE_LIVWO_HAVE_ROSBAG_STORAGE to know whether BagReader/BagWriter work.
   target_compile_definitions(fire_livwo_io PUBLIC FIRE_LIVWO_HAVE_ROSBAG_STORAGE=1)
   target_include_directories(fire_livwo_io SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
-                             ${sensor_msgs_INCLUDE_DIRS} ${nav_msgs_INCLUDE_DIRS})
-  target_link_libraries(fire_livwo_io PRIVATE ${rosbag_storage_LIBRARIES})
+                             "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}")
+  set(FIRE_LIVWO_ROSBAG_LIBRARIES ${rosbag_storage_LIBRARIES} "${FIRE_LIVWO_ROSTIME_LIBRARY}"
+      "${FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY}" "${FIRE_LIVWO_CPP_COMMON_LIBRARY}"
+      CACHE INTERNAL "libraries for code that includes rosbag headers")
+  target_link_libraries(fire_livwo_io PRIVATE ${FIRE_LIVWO_ROSBAG_LIBRARIES})
 endif()

@@ -1,6 +1,7 @@
 // The simulator's stream (see simulator.hpp).
 #include <fire_livwo/sim/simulator.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -53,7 +54,10 @@ struct Simulator::Impl {
   }
   [[nodiscard]] bool in_range(std::size_t j, long k) const {
     const double end = stamp(j, k) + (j == 1 ? 1.0 / rate[j] : 0.0);  // a scan must finish
-    return end <= trajectory.duration() + 1e-9;
+    return end <= end_time() + 1e-9;
+  }
+  [[nodiscard]] double end_time() const {
+    return std::min(trajectory.duration(), options.max_duration_s);
   }
 };
 
@@ -113,8 +117,9 @@ bool Simulator::next(Measurement& m) {
 }
 
 double Simulator::duration() const { return impl_->trajectory.duration(); }
+double Simulator::end_time() const { return impl_->end_time(); }
 double Simulator::progress() const {
-  return std::min(1.0, impl_->last_t / std::max(1e-9, impl_->trajectory.duration()));
+  return std::min(1.0, impl_->last_t / std::max(1e-9, impl_->end_time()));
 }
 const Scenario& Simulator::scenario() const { return impl_->scenario; }
 const World& Simulator::world() const { return impl_->world; }

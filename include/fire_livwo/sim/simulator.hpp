@@ -2,6 +2,7 @@
 /// @file The simulator: a time-ordered stream of measurements of all five sensors for a
 /// scenario, with ground truth. Deterministic for a seed.
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct SimulatorOptions {
   bool radar = true;   ///< radar scans
   bool camera = true;  ///< camera frames
   bool wheel = true;   ///< wheel twists
+  /// End the stream after this much simulated time [s] (see Simulator::end_time(); the
+  /// trajectory, control points and duration() still describe the whole run). ∞: whole run.
+  double max_duration_s = std::numeric_limits<double>::infinity();
 };
 
 /// A total-station control point (paper Sec. VI: 20 points along the route).
@@ -45,7 +49,9 @@ class Simulator {
   bool next(Measurement& m);
   /// Duration of the scenario [s].
   [[nodiscard]] double duration() const;
-  /// Fraction of the scenario emitted so far [0..1].
+  /// Time at which the stream ends: min(duration(), options.max_duration_s) [s].
+  [[nodiscard]] double end_time() const;
+  /// Fraction of the stream (up to end_time()) emitted so far [0..1].
   [[nodiscard]] double progress() const;
   /// The scenario.
   [[nodiscard]] const Scenario& scenario() const;
