@@ -43,11 +43,21 @@ void LioOdometry::initialise_filter() {
   const ImuInitialization& init = initializer_.result();
   NavState x = init.state();
   if (initial_pose_) {
-    // Roll and pitch are observed by gravity; yaw and position are given (known start pose).
+    x.get<nav::p_G_I>() = initial_pose_->p;
+    // Roll and pitch from gravity, yaw from the given pose ...
     const Mat3d& R_tilt = init.R_G_I;
     const double dyaw = yaw_of(initial_pose_->R) - yaw_of(R_tilt);
     x.get<nav::R_G_I>() = so3::Exp(Vec3d(0.0, 0.0, dyaw)) * R_tilt;
-    x.get<nav::p_G_I>() = initial_pose_->p;
+    if (config_.use_initial_tilt) {
+      // ... or the whole given attitude, the static specific-force residual being the bias:
+      // at rest a_m = R_G_Iᵀ·(−g_G) + b_a, and the mean a_m points along R_tiltᵀ·z.
+      const Vec3d acc_mean = R_tilt.transpose() * Vec3d::UnitZ() * init.measured_gravity_m_s2;
+      const Vec3d b_a = acc_mean + initial_pose_->R.transpose() * init.gravity_G;
+      if (b_a.norm() <= config_.max_initial_acc_bias_m_s2) {
+        x.get<nav::R_G_I>() = initial_pose_->R;
+        x.get<nav::b_a>() = b_a;
+      }
+    }
   }
   const LioInitialSigmas& s = config_.initial;
   Filter::Covariance P = Filter::Covariance::Zero();

@@ -47,6 +47,14 @@ struct LioConfig {
   double residual_variance_floor_m2 = 1.0e-3;  ///< added to every point-to-plane σ² (m²)
   VoxelMapConfig map;                          ///< the VoxelMap (root voxel 0.5 m, paper §V-A)
   LioInitialSigmas initial;                    ///< prior at initialisation
+  /// With a start pose (LioOdometry::set_initial_pose): take its roll and pitch too and start the
+  /// accelerometer bias at the static residual ā − R_G_Iᵀ·(0, 0, g) — at rest a bias is
+  /// indistinguishable from tilt, and a surveyed start attitude resolves it. False: roll and
+  /// pitch from gravity, bias 0.
+  bool use_initial_tilt = true;
+  /// use_initial_tilt falls back to gravity when that residual exceeds this (m/s²): the given
+  /// attitude then disagrees with the IMU.
+  double max_initial_acc_bias_m_s2 = 0.3;
 
   /// Throws std::invalid_argument naming the key and the value (e.g.
   /// "LioConfig.downsample_voxel_m = -1: must be finite and > 0").
@@ -72,6 +80,8 @@ struct LioConfig {
           imu_noise.gyro_bias_random_walk, "must be finite and > 0");
     check(positive(imu_noise.acc_bias_random_walk), "imu_noise.acc_bias_random_walk",
           imu_noise.acc_bias_random_walk, "must be finite and > 0");
+    check(positive(max_initial_acc_bias_m_s2), "max_initial_acc_bias_m_s2",
+          max_initial_acc_bias_m_s2, "must be finite and > 0");
     check(positive(initial.attitude_rad), "initial.attitude_rad", initial.attitude_rad,
           "must be finite and > 0");
     check(positive(initial.position_m), "initial.position_m", initial.position_m,
