@@ -1,0 +1,20 @@
+# The fire_livwo program end to end: each test runs one subcommand on small fixtures.
+if(NOT TARGET fire_livwo_cli)
+  return()
+endif()
+set(data "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# eval: the estimate drifts 1 mm/s along x, so at the control points (t = 2, 7, ..., 97 s) the
+# error is 1 mm·t: AvgErr = 0.0495 m, final error 0.100 m over 50.5 m.
+add_test(NAME cli_eval_scores_a_trajectory
+         COMMAND fire_livwo_cli eval --traj "${data}/eval_estimate.tum" --gt "${data}/eval_gt")
+set_tests_properties(cli_eval_scores_a_trajectory PROPERTIES
+  PASS_REGULAR_EXPRESSION "AvgErr +0\\.050 m over 20/20 control points.*drift +0\\.198 %")
+add_test(NAME cli_eval_names_a_missing_folder
+         COMMAND fire_livwo_cli eval --traj "${data}/eval_estimate.tum" --gt "${data}/no_such_dir")
+set_tests_properties(cli_eval_names_a_missing_folder PROPERTIES
+  PASS_REGULAR_EXPRESSION "fire_livwo eval: error: --gt .*no_such_dir is not a folder")
+add_test(NAME cli_eval_names_the_bad_line
+         COMMAND fire_livwo_cli eval --traj "${data}/eval_gt/control_points.csv" --gt "${data}/eval_gt")
+set_tests_properties(cli_eval_names_the_bad_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "control_points.csv:1: 'id,t,s,x,y,z'")
