@@ -46,6 +46,12 @@ struct Simulator::Impl {
     rate = {scenario.imu.rate_hz, scenario.lidar.rate_hz, scenario.radar.rate_hz,
             scenario.camera.rate_hz, scenario.wheel.rate_hz};
     enabled = {opt.imu, opt.lidar, opt.radar, opt.camera, opt.wheel};
+    if (opt.start_time_s > 0.0) {
+      for (std::size_t j = 0; j < 5; ++j) {
+        index[j] = static_cast<long>(std::ceil(opt.start_time_s * rate[j] - 1e-9));
+      }
+      last_t = opt.start_time_s;
+    }
   }
 
   /// Stamp of the k-th measurement of sensor j (no drift: k/rate).
@@ -119,7 +125,8 @@ bool Simulator::next(Measurement& m) {
 double Simulator::duration() const { return impl_->trajectory.duration(); }
 double Simulator::end_time() const { return impl_->end_time(); }
 double Simulator::progress() const {
-  return std::min(1.0, impl_->last_t / std::max(1e-9, impl_->end_time()));
+  const double t0 = std::max(0.0, impl_->options.start_time_s);
+  return std::clamp((impl_->last_t - t0) / std::max(1e-9, impl_->end_time() - t0), 0.0, 1.0);
 }
 const Scenario& Simulator::scenario() const { return impl_->scenario; }
 const World& Simulator::world() const { return impl_->world; }
@@ -130,15 +137,23 @@ std::size_t Simulator::camera_rays() const { return impl_->camera.rays_cast(); }
 
 std::vector<ControlPoint> Simulator::control_points() const {
   std::vector<ControlPoint> out;
+  const Trajectory& traj = impl_->trajectory;
   const int n = impl_->scenario.control_points;
-  const double L = impl_->trajectory.centre_line().length();
+  const double end = impl_->end_time();
+  // Over the part of the route the stream covers (the whole line for a full run).
+  const double L = end >= traj.duration() ? traj.centre_line().length() : traj.at(end).s;
   for (int i = 0; i < n; ++i) {
     ControlPoint c;
     c.id = i;
-    c.s = L * i / (n - 1);
-    c.t = impl_->trajectory.time_at_s(c.s);
-    if (i == 0) c.t = 0.0;
-    c.p_G = impl_->trajectory.at(c.t).p_G_I;
+    if (L > 1e-3) {
+      c.s = L * i / (n - 1);
+      c.t = i == 0 ? 0.0 : std::min(traj.time_at_s(c.s), end);
+    } else {  // the stream ends before the robot moves
+      c.t = end * i / (n - 1);
+    }
+    const TrajectoryState x = traj.at(c.t);
+    c.s = x.s;
+    c.p_G = x.p_G_I;
     out.push_back(c);
   }
   return out;

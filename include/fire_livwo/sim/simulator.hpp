@@ -25,6 +25,9 @@ struct SimulatorOptions {
   /// End the stream after this much simulated time [s] (see Simulator::end_time(); the
   /// trajectory, control points and duration() still describe the whole run). ∞: whole run.
   double max_duration_s = std::numeric_limits<double>::infinity();
+  /// Begin the stream at this time [s] (benchmarks of a slice; the IMU biases then start from
+  /// their initial values there). 0: from the start.
+  double start_time_s = 0.0;
 };
 
 /// A total-station control point (paper Sec. VI: 20 points along the route).
@@ -61,7 +64,8 @@ class Simulator {
   [[nodiscard]] const Trajectory& trajectory() const;
   /// The smoke field.
   [[nodiscard]] const SmokeField& smoke() const;
-  /// Control points, evenly spaced along the path.
+  /// Control points, evenly spaced along the path covered by the stream (the whole path unless
+  /// options.max_duration_s cuts it short); the first is at t = 0.
   [[nodiscard]] std::vector<ControlPoint> control_points() const;
   /// Conditions recorded so far (one per LiDAR scan).
   [[nodiscard]] const std::vector<ConditionSample>& conditions() const;
