@@ -1,6 +1,8 @@
 // Octree life cycle: first fit, split of non-planar nodes, incremental refit, freezing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "map_test_utils.hpp"
@@ -26,9 +28,28 @@ TEST(Octree, PlanarVoxelStaysARootPlane) {
   EXPECT_EQ(planes[0].voxel, (VoxelKey{0, 0, 0}));
   EXPECT_GT(std::abs(planes[0].plane.normal.z()), 0.999);
   EXPECT_NEAR(planes[0].plane.center.z(), 0.3, 0.005);
-  // Fits at 6, 11, ..., 26 points (refit every 5): the last 4 points wait for the next refit.
-  EXPECT_EQ(planes[0].plane.num_points, 26);
+  // One batch: all 30 points are placed, then the node is fitted once with all of them.
+  EXPECT_EQ(planes[0].plane.num_points, 30);
   EXPECT_EQ(map.stats().points, 30u);
+}
+
+TEST(Octree, BatchFillsAndSplitsWithoutLosingPoints) {
+  // 200 points in one batch on two perpendicular surfaces of one root voxel: the root fills at
+  // max_points_per_node mid-batch, splits, and the remaining points go to the children.
+  VoxelMap map;
+  std::mt19937 rng(4);
+  auto pts = plane_patch(rng, Eigen::Vector3d(0.25, 0.25, 0.1), Eigen::Vector3d::UnitX(),
+                         Eigen::Vector3d::UnitY(), 0.24, 0.24, 100, 0.002);
+  const auto wall = plane_patch(rng, Eigen::Vector3d(0.1, 0.25, 0.25), Eigen::Vector3d::UnitY(),
+                                Eigen::Vector3d::UnitZ(), 0.24, 0.24, 100, 0.002);
+  pts.insert(pts.end(), wall.begin(), wall.end());
+  std::shuffle(pts.begin(), pts.end(), rng);
+  const InsertResult r = map.insert(pts);
+  EXPECT_EQ(r.dropped(), 0u);
+  EXPECT_GT(r.inserted, 150u);  // only points landing in frozen (full, planar) leaves are refused
+  EXPECT_EQ(r.inserted + r.skipped_frozen, 200u);
+  EXPECT_GE(map.export_planes().size(), 4u);
+  EXPECT_EQ(map.stats().points, r.inserted);
 }
 
 TEST(Octree, FewPointsGiveNoPlane) {

@@ -13,6 +13,7 @@
 /// each other; nothing may run concurrently with a non-const one.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -94,42 +95,22 @@ class VoxelMap {
   const VoxelMapConfig& config() const { return config_; }
 
   /// Inserts one world-frame point with covariance. Non-finite or out-of-range points are
-  /// dropped and counted, never stored.
+  /// dropped and counted, never stored. The point's node is refitted when due.
   InsertResult insert(const MapPoint& point) {
-    InsertResult r;
-    if (!point.p_G.allFinite() || !point.cov_G.allFinite()) {
-      ++r.dropped_non_finite;
-      return r;
-    }
-    if (point.p_G.cwiseAbs().maxCoeff() > config_.max_abs_coordinate_m) {
-      ++r.dropped_out_of_range;
-      return r;
-    }
-    const VoxelKey key = voxel_key_of(point.p_G, config_.voxel_size_m);
-    auto it = roots_.find(key);
-    if (it == roots_.end()) {
-      const detail::NodeIndex idx = alloc_node();
-      detail::OctreeNode& root = nodes_[static_cast<std::size_t>(idx)];
-      root.center = voxel_center(key, config_.voxel_size_m);
-      root.half_size_m = 0.5 * config_.voxel_size_m;
-      root.layer = 0;
-      it = roots_.emplace(key, RootVoxel{idx, VisualPointSlot{}}).first;
-      ++voxels_created_;
-    }
-    const detail::StoredPoint sp{point.p_G, detail::CompactCovariance::from(point.cov_G),
-                                 point.source};
-    if (insert_into_tree(it->second.node, sp)) {
-      ++r.inserted;
-    } else {
-      ++r.skipped_frozen;
-    }
+    const InsertResult r = place(point);
+    settle();
     return r;
   }
 
-  /// Inserts world-frame points with covariance; see insert(const MapPoint&).
+  /// Inserts world-frame points with covariance as one batch: every point is placed in its leaf
+  /// first, then each touched leaf is refitted (and split) once if due — VoxelMap's
+  /// `buildVoxelMap` order, and one plane fit per node per batch instead of one every
+  /// refit_every_points points. A leaf that reaches max_points_per_node during the batch is settled
+  /// at once (frozen if planar, split otherwise), so memory stays bounded whatever the batch size.
   InsertResult insert(const MapPoint* points, std::size_t count) {
     InsertResult r;
-    for (std::size_t i = 0; i < count; ++i) r += insert(points[i]);
+    for (std::size_t i = 0; i < count; ++i) r += place(points[i]);
+    settle();
     return r;
   }
 
@@ -141,7 +122,7 @@ class VoxelMap {
   /// Inserts a sensor-frame scan: each point p_S gets the covariance of `noise` (LidarNoiseModel
   /// or RadarNoiseModel, which also sets the source tag), is moved into G with `pose` and its
   /// covariance propagated (point_noise.hpp). Non-finite points and points closer than
-  /// min_range_m are dropped and counted.
+  /// min_range_m are dropped and counted. One batch, as insert(const MapPoint*, std::size_t).
   template <typename NoiseModel>
   InsertResult insert_scan(const Eigen::Vector3d* points_S, std::size_t count,
                            const NoiseModel& noise, const ScanPose& pose) {
@@ -157,8 +138,9 @@ class VoxelMap {
         ++r.dropped_zero_range;
         continue;
       }
-      r += insert(to_world(p_S, noise.covariance(p_S), pose, NoiseModel::kSource));
+      r += place(to_world(p_S, noise.covariance(p_S), pose, NoiseModel::kSource));
     }
+    settle();
     return r;
   }
 
@@ -206,15 +188,36 @@ class VoxelMap {
       from_neighbor = best.plane != nullptr;
     }
     if (best.plane == nullptr) return false;
-    match.normal = best.plane->normal;
-    match.center = best.plane->center;
-    match.plane_covariance = best.plane->covariance;
-    match.distance_m = best.distance_m;
-    match.sigma_sq_m2 = best.sigma_sq_m2;
-    match.likelihood = best.likelihood;
-    match.voxel = best.voxel;
-    match.layer = best.layer;
-    match.from_neighbor = from_neighbor;
+    fill(best, from_neighbor, match);
+    return true;
+  }
+
+  /// Wide nearest-plane query: the most likely gated plane over every root voxel that intersects
+  /// the cube of half-edge `radius_m` (m) around `p_G` — for associations under a large pose
+  /// uncertainty (e.g. the first iterations of a registration from a rough guess), where the
+  /// right plane may lie several voxels away. No preference for the home voxel; from_neighbor
+  /// says whether the plane lies outside it. radius_m ≤ 0 searches the home voxel only. Returns
+  /// false (match untouched) when no plane passes or the input is not finite.
+  bool find_plane_within(const Eigen::Vector3d& p_G, const Eigen::Matrix3d& cov_p_G,
+                         double radius_m, PlaneMatch& match) const {
+    if (!p_G.allFinite() || !cov_p_G.allFinite() || !std::isfinite(radius_m) ||
+        p_G.cwiseAbs().maxCoeff() + std::max(radius_m, 0.0) > config_.max_abs_coordinate_m) {
+      return false;
+    }
+    const double vs = config_.voxel_size_m;
+    const VoxelKey home = voxel_key_of(p_G, vs);
+    const double r = std::max(radius_m, 0.0);
+    const VoxelKey lo = voxel_key_of(p_G - Eigen::Vector3d::Constant(r), vs);
+    const VoxelKey hi = voxel_key_of(p_G + Eigen::Vector3d::Constant(r), vs);
+    Best best;
+    for (std::int64_t x = lo.x; x <= hi.x; ++x) {
+      for (std::int64_t y = lo.y; y <= hi.y; ++y) {
+        for (std::int64_t z = lo.z; z <= hi.z; ++z)
+          search_voxel(VoxelKey{x, y, z}, p_G, cov_p_G, best);
+      }
+    }
+    if (best.plane == nullptr) return false;
+    fill(best, best.voxel != home, match);
     return true;
   }
 
@@ -260,6 +263,7 @@ class VoxelMap {
   void clear() {
     roots_.clear();
     nodes_.clear();
+    queued_.clear();
     free_head_ = detail::kNoNode;
     has_center_ = false;
   }
@@ -335,6 +339,18 @@ class VoxelMap {
     int layer = 0;
   };
 
+  static void fill(const Best& best, bool from_neighbor, PlaneMatch& match) {
+    match.normal = best.plane->normal;
+    match.center = best.plane->center;
+    match.plane_covariance = best.plane->covariance;
+    match.distance_m = best.distance_m;
+    match.sigma_sq_m2 = best.sigma_sq_m2;
+    match.likelihood = best.likelihood;
+    match.voxel = best.voxel;
+    match.layer = best.layer;
+    match.from_neighbor = from_neighbor;
+  }
+
   detail::OctreeNode& node(detail::NodeIndex i) { return nodes_[static_cast<std::size_t>(i)]; }
   const detail::OctreeNode& node(detail::NodeIndex i) const {
     return nodes_[static_cast<std::size_t>(i)];
@@ -379,20 +395,69 @@ class VoxelMap {
     return c;
   }
 
-  /// Adds a point to the tree under `idx`; false if it lands in a frozen node.
-  bool insert_into_tree(detail::NodeIndex idx, const detail::StoredPoint& sp) {
-    while (node(idx).split) idx = child_of(idx, node(idx).octant_of(sp.p_G));
+  /// Validates `point` and stores it in its leaf without refitting; the leaf is queued for
+  /// settle(). Frozen or full leaves refuse it (skipped_frozen).
+  InsertResult place(const MapPoint& point) {
+    InsertResult r;
+    if (!point.p_G.allFinite() || !point.cov_G.allFinite()) {
+      ++r.dropped_non_finite;
+      return r;
+    }
+    if (point.p_G.cwiseAbs().maxCoeff() > config_.max_abs_coordinate_m) {
+      ++r.dropped_out_of_range;
+      return r;
+    }
+    const VoxelKey key = voxel_key_of(point.p_G, config_.voxel_size_m);
+    auto it = roots_.find(key);
+    if (it == roots_.end()) {
+      const detail::NodeIndex idx = alloc_node();
+      detail::OctreeNode& root = nodes_[static_cast<std::size_t>(idx)];
+      root.center = voxel_center(key, config_.voxel_size_m);
+      root.half_size_m = 0.5 * config_.voxel_size_m;
+      root.layer = 0;
+      it = roots_.emplace(key, RootVoxel{idx, VisualPointSlot{}}).first;
+      ++voxels_created_;
+    }
+    detail::NodeIndex idx = it->second.node;
+    while (node(idx).split) idx = child_of(idx, node(idx).octant_of(point.p_G));
     detail::OctreeNode& n = node(idx);
-    if (n.frozen) return false;
-    n.points.push_back(sp);
+    if (n.frozen || static_cast<int>(n.points.size()) >= config_.max_points_per_node) {
+      ++r.skipped_frozen;
+      return r;
+    }
+    n.points.push_back(
+        detail::StoredPoint{point.p_G, detail::CompactCovariance::from(point.cov_G), point.source});
     ++n.new_points;
+    if (!n.queued) {
+      n.queued = true;
+      queued_.push_back(idx);
+    }
+    ++r.inserted;
+    // A leaf that fills up mid-batch is settled at once: it freezes if planar, or splits so that
+    // the rest of the batch goes to its children instead of being refused.
+    if (static_cast<int>(n.points.size()) >= config_.max_points_per_node) settle_node(idx);
+    return r;
+  }
+
+  /// Refits (and splits) the leaf `idx` if its refit is due, then freezes it if full.
+  void settle_node(detail::NodeIndex idx) {
+    const detail::OctreeNode& n = node(idx);
+    if (n.split) return;
     const auto count = static_cast<int>(n.points.size());
     const bool due = n.fitted ? (n.new_points >= config_.refit_every_points ||
                                  count >= config_.max_points_per_node)
                               : count > config_.min_points_to_fit;
     if (due) refit(idx);
     freeze_if_full(idx);
-    return true;
+  }
+
+  /// Refits (and splits) every leaf queued by place() whose refit is due, then freezes full ones.
+  void settle() {
+    for (const detail::NodeIndex idx : queued_) {
+      node(idx).queued = false;
+      settle_node(idx);
+    }
+    queued_.clear();
   }
 
   void freeze_if_full(detail::NodeIndex idx) {
@@ -488,6 +553,7 @@ class VoxelMap {
   std::vector<detail::OctreeNode> nodes_;
   detail::NodeIndex free_head_ = detail::kNoNode;
   std::vector<detail::NodeIndex> free_stack_;
+  std::vector<detail::NodeIndex> queued_;  // leaves placed into since the last settle()
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   bool has_center_ = false;
   std::size_t voxels_created_ = 0;

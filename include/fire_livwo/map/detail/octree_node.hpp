@@ -41,6 +41,7 @@ struct OctreeNode {
   bool fitted = false;              ///< a fit has been done
   bool split = false;               ///< children hold the points
   bool frozen = false;              ///< mature: accepts no more points
+  bool queued = false;              ///< waiting in VoxelMap's settle queue
   NodeIndex next_free = kNoNode;    ///< free-list link while the slot is unused
 
   /// Octant (0..7) of `p` relative to the node centre: bit 2 = x, bit 1 = y, bit 0 = z above.
