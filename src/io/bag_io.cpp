@@ -400,6 +400,25 @@ std::string read_record(CheckedFile& f, std::uint64_t pos, std::uint64_t limit, 
   return "";
 }
 
+/// Checks the message record at `offset` of an uncompressed chunk held in memory.
+std::string check_message_record(const std::string& chunk, std::uint32_t offset) {
+  std::uint32_t header_len = 0, data_len = 0;
+  const std::size_t room = chunk.size() - offset;  // caller: offset + 8 <= chunk.size()
+  std::memcpy(&header_len, chunk.data() + offset, 4);
+  if (header_len > room - 8) return "record header length beyond the chunk";
+  std::map<std::string, std::string> fields;
+  const std::string why = parse_fields(chunk.substr(offset + 4, header_len), &fields);
+  if (!why.empty()) return why;
+  const auto op = fields.find("op");
+  if (op == fields.end() || op->second.size() != 1 || op->second[0] != 0x02 ||
+      fields["conn"].size() != 4 || fields["time"].size() != 8) {
+    return "not a message record";
+  }
+  std::memcpy(&data_len, chunk.data() + offset + 4 + header_len, 4);
+  if (data_len > room - 8 - header_len) return "record data beyond the chunk";
+  return "";
+}
+
 /// Damaged messages found by the check: (topic, record time [ns]) → reason.
 using DamagedMessages = std::map<std::pair<std::string, long long>, std::string>;
 
@@ -479,6 +498,11 @@ DamagedMessages check_bag_structure(const std::string& path) {
       throw fail(where + ": unknown compression '" + compression + "'");
     }
     pos = chunk.end;
+    std::string data;  // an uncompressed chunk, read once: its message records are checked here
+    if (plain) {
+      data.resize(chunk.data_len);
+      if (!f.read(chunk.data_pos, data.data(), data.size())) throw fail(where + " unreadable");
+    }
     for (std::uint32_t c = 0; c < chunks[k].connections; ++c) {
       Record ix;
       why = read_record(f, pos, index_pos, ix);
@@ -501,11 +525,7 @@ DamagedMessages check_bag_structure(const std::string& path) {
         if (offset >= size || size - offset < 8) {
           bad = "its index entry points outside " + where;
         } else if (plain) {
-          Record msg;
-          bad = read_record(f, chunk.data_pos + offset, chunk.end, msg, true);
-          if (bad.empty() && (msg.op() != 0x02 || !msg.has("conn", 4) || !msg.has("time", 8))) {
-            bad = "not a message record";
-          }
+          bad = check_message_record(data, offset);
           if (!bad.empty()) bad = "damaged message record in " + where + ": " + bad;
         }
         if (!bad.empty()) damaged.emplace(std::make_pair(topic, key), bad);

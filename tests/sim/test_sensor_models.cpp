@@ -81,6 +81,37 @@ TEST(Lidar, RangeOnKnownPlane) {
   }
 }
 
+TEST(Lidar, EachPointIsTakenFromThePoseAtItsOwnTime) {
+  // Driving at 2 m/s towards a wall: a point fired dt after the scan start sees the wall
+  // 2·dt closer along +x, so the scan is motion-distorted exactly as the offsets say.
+  Scenario sc = resolve_scenario("corridor");
+  sc.noiseless = true;
+  const World world = plane_world(8.0);
+  const SmokeField clear;
+  const CentreLine line(sc);
+  LidarSimulator lidar(sc, world, clear, line);
+  const double v = 2.0, t0 = 3.0;
+  const auto pose = [v](double t) {
+    TrajectoryState x;
+    x.t = t;
+    x.p_G_I = Eigen::Vector3d(v * t, 0.0, 0.0);
+    x.v_G = Eigen::Vector3d(v, 0.0, 0.0);
+    return x;
+  };
+  const LidarScan scan = lidar.scan(t0, pose);
+  ASSERT_GT(scan.points.size(), 1000u);
+  const Eigen::Vector3d o = sc.calibration.T_I_L.translation();
+  const Eigen::Matrix3d R_I_L = sc.calibration.T_I_L.linear();
+  float max_dt = 0.0f;
+  for (const auto& p : scan.points) {
+    const Eigen::Vector3d d = (R_I_L * p.p_L.cast<double>()).normalized();
+    const double x_sensor = v * (t0 + p.time_offset) + o.x();
+    EXPECT_NEAR(p.p_L.cast<double>().norm(), (8.0 - x_sensor) / d.x(), 1e-3);
+    max_dt = std::max(max_dt, p.time_offset);
+  }
+  EXPECT_GT(max_dt, 0.09f);  // offsets span the whole 0.1 s sweep (0.2 m of travel)
+}
+
 TEST(Lidar, PatternCoversTheFieldOfViewAndNeverRepeats) {
   const Scenario sc = resolve_scenario("corridor");
   const World world = plane_world(5.0);
