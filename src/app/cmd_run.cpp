@@ -64,6 +64,7 @@ struct RunOptions {
   // LIO overrides (NaN / 0: keep the default).
   double downsample_m = std::numeric_limits<double>::quiet_NaN();
   int max_points = 0;
+  double min_intensity = 0.0;
 };
 
 /// Ground truth of a run: trajectory, control points and path position s(t).
@@ -151,6 +152,7 @@ LioConfig lio_config_for(const Calibration& cal, const RunOptions& o) {
   c.lidar_noise.bearing_sigma_deg = cal.noise.lidar_bearing_rad * 180.0 / M_PI;
   if (std::isfinite(o.downsample_m)) c.downsample_voxel_m = o.downsample_m;
   if (o.max_points > 0) c.max_update_points = o.max_points;
+  c.min_intensity = o.min_intensity;
   c.validate();
   return c;
 }
@@ -483,6 +485,9 @@ void add_run(CLI::App& sub) {
       ->check(CLI::PositiveNumber);
   sub.add_option("--max-points", o->max_points, "LIO points per update (default 1200)")
       ->check(CLI::PositiveNumber);
+  sub.add_option("--min-intensity", o->min_intensity,
+                 "LIO: drop points below this intensity (default 0: keep all)")
+      ->check(CLI::NonNegativeNumber);
   sub.callback([o] { run(*o); });
 }
 

@@ -4,7 +4,9 @@
 #include <fire_livwo/core/undistortion.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 namespace fire_livwo {
@@ -18,6 +20,18 @@ const LioConfig& validated(const LioConfig& c) {
 double yaw_of(const Mat3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 }  // namespace
+
+double LioOdometry::cpu_ms() {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) {
+    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+  }
+#endif
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 LioOdometry::LioOdometry(const LioConfig& config, const Pose& T_I_L)
     : config_(validated(config)),
@@ -128,11 +142,12 @@ bool LioOdometry::begin_frame(const LioFrame& frame, LioFrameResult& result) {
   }
 
   // Point filters (before propagation: cheap, and they decide whether the scan is usable).
-  const auto tu = std::chrono::steady_clock::now();
+  const double tu = cpu_ms();
   points_L_.clear();
   point_times_.clear();
   const double min_r2 = config_.min_range_m * config_.min_range_m;
   const double max_r2 = config_.max_range_m * config_.max_range_m;
+  const auto min_intensity = static_cast<float>(config_.min_intensity);
   for (const LidarPoint& lp : frame.scan.points) {
     const Eigen::Vector3d p = lp.p_L.cast<double>();
     if (!p.allFinite() || !std::isfinite(lp.time_offset) || lp.time_offset < 0.0f) {
@@ -144,17 +159,21 @@ bool LioOdometry::begin_frame(const LioFrame& frame, LioFrameResult& result) {
       ++counts.dropped_range;
       continue;
     }
+    if (lp.intensity < min_intensity) {
+      ++counts.dropped_intensity;
+      continue;
+    }
     points_L_.push_back(p);
     point_times_.push_back(frame.scan.t + static_cast<double>(lp.time_offset));
   }
   counts.valid = points_L_.size();
-  const double filter_ms = ms_since(tu);
+  const double filter_ms = cpu_ms() - tu;
 
   // Forward propagation to the scan end (eq. (1)), recording the track for undistortion.
-  const auto tp = std::chrono::steady_clock::now();
+  const double tp = cpu_ms();
   result.propagation = propagator_.propagate_to(*filter_, frame.t_end, &track_);
   result.imu_gap = result.propagation.gap_exceeded;
-  result.timing.propagate_ms = ms_since(tp);
+  result.timing.propagate_ms = cpu_ms() - tp;
   fill_state(result);
   if (result.propagation.steps == 0 && result.propagation.failed_steps > 0) {
     result.reason = LioNoUpdateReason::kPropagationFailed;
@@ -170,16 +189,16 @@ bool LioOdometry::begin_frame(const LioFrame& frame, LioFrameResult& result) {
   }
 
   // Backward propagation: every point into L at the scan end.
-  const auto tb = std::chrono::steady_clock::now();
+  const double tb = cpu_ms();
   {
     Undistorter undistort(track_, frame.t_end, T_I_L_);
     for (std::size_t i = 0; i < points_L_.size(); ++i) {
       points_L_[i] = undistort(points_L_[i], point_times_[i]);
     }
   }
-  result.timing.undistort_ms = filter_ms + ms_since(tb);
+  result.timing.undistort_ms = filter_ms + cpu_ms() - tb;
 
-  const auto td = std::chrono::steady_clock::now();
+  const double td = cpu_ms();
   downsampler_.apply(points_L_, keep_);
   points_ds_L_.clear();
   for (const std::size_t i : keep_) points_ds_L_.push_back(points_L_[i]);
@@ -197,14 +216,14 @@ bool LioOdometry::begin_frame(const LioFrame& frame, LioFrameResult& result) {
     update_cov_I_[k] = T_I_L_.R * config_.lidar_noise.covariance(p_L) * T_I_L_.R.transpose();
   }
   counts.update_points = m;
-  result.timing.downsample_ms = ms_since(td);
+  result.timing.downsample_ms = cpu_ms() - td;
 
   if (!map_built_) {  // the first frame builds the map at the start pose
-    const auto tm = std::chrono::steady_clock::now();
+    const double tm = cpu_ms();
     insert_into_map(result);
     map_built_ = true;
     result.status = LioStatus::kMapInitialised;
-    result.timing.map_ms = ms_since(tm);
+    result.timing.map_ms = cpu_ms() - tm;
     return false;
   }
   lidar_model_.set_points(update_p_I_, update_cov_I_, filter_->covariance().topLeftCorner<6, 6>());
@@ -226,9 +245,9 @@ void LioOdometry::end_frame(const UpdateResult<NavState::kDof>& u, LioFrameResul
   // Too few matches usually means new territory: insert at the predicted pose so the map can
   // grow there (FAST-LIO2 does the same); a failed solve inserts nothing.
   if (result.reason == LioNoUpdateReason::kSolverFailed) return;
-  const auto tm = std::chrono::steady_clock::now();
+  const double tm = cpu_ms();
   insert_into_map(result);
-  result.timing.map_ms = ms_since(tm);
+  result.timing.map_ms = cpu_ms() - tm;
 }
 
 void LioOdometry::insert_into_map(LioFrameResult& result) {

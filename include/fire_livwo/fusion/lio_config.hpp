@@ -35,8 +35,11 @@ struct LioConfig {
   ImuInitializerOptions initializer;  ///< static initialisation window and thresholds
   double imu_max_gap_s = 0.05;        ///< an IMU interval longer than this is reported as a gap (s)
 
-  double min_range_m = 0.3;          ///< points closer than this to the LiDAR are dropped (m)
-  double max_range_m = 100.0;        ///< points farther than this are dropped (m)
+  double min_range_m = 0.3;    ///< points closer than this to the LiDAR are dropped (m)
+  double max_range_m = 100.0;  ///< points farther than this are dropped (m)
+  /// Points with a lower intensity are dropped (counted as low intensity); 0 keeps all. Smoke
+  /// and dust echoes are weak, so a floor removes many of them (and grazing wall returns too).
+  double min_intensity = 0.0;
   double downsample_voxel_m = 0.25;  ///< edge of the downsampling grid cell (m), > 0
   int max_update_points = 1200;      ///< cap on points in the update (evenly spread), ≥ 1
   int min_scan_points = 30;          ///< fewer valid points: the scan is too sparse (no update)
@@ -65,6 +68,8 @@ struct LioConfig {
           "must be finite and >= 0");
     check(positive(max_range_m) && max_range_m > min_range_m, "max_range_m", max_range_m,
           "must be finite and > min_range_m");
+    check(std::isfinite(min_intensity) && min_intensity >= 0.0, "min_intensity", min_intensity,
+          "must be finite and >= 0");
     check(positive(downsample_voxel_m), "downsample_voxel_m", downsample_voxel_m,
           "must be finite and > 0");
     check(max_update_points >= 1, "max_update_points", max_update_points, "must be >= 1");

@@ -29,7 +29,6 @@
 #include <fire_livwo/map/voxel_map.hpp>
 
 #include <Eigen/Core>
-#include <chrono>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -60,15 +59,15 @@ class LioOdometry {
   template <class... Extra>
   LioFrameResult process_with(const LioFrame& frame, Extra&&... extra) {
     LioFrameResult result;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_ms();
     if (begin_frame(frame, result)) {
-      const auto tu = std::chrono::steady_clock::now();
+      const double tu = cpu_ms();
       const UpdateResult<NavState::kDof> u =
           filter_->update(config_.ieskf, lidar_model_, std::forward<Extra>(extra)...);
-      result.timing.update_ms = ms_since(tu);
+      result.timing.update_ms = cpu_ms() - tu;
       end_frame(u, result);
     }
-    result.timing.total_ms = ms_since(t0);
+    result.timing.total_ms = cpu_ms() - t0;
     return result;
   }
 
@@ -96,9 +95,9 @@ class LioOdometry {
   void initialise_filter();
   void insert_into_map(LioFrameResult& result);
   void fill_state(LioFrameResult& result) const;
-  static double ms_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  }
+  /// CPU time of the calling thread [ms] (steady clock where the platform has no thread clock):
+  /// what one core spends on the frame, whatever else the machine runs.
+  static double cpu_ms();
 
   LioConfig config_;
   Pose T_I_L_;

@@ -76,6 +76,7 @@ struct LioPointCounts {
   std::size_t points_in = 0;           ///< points in the scan
   std::size_t dropped_non_finite = 0;  ///< NaN/Inf position or time offset
   std::size_t dropped_range = 0;       ///< zero range / blind zone (< min_range_m) or > max_range_m
+  std::size_t dropped_intensity = 0;   ///< intensity below min_intensity
   std::size_t valid = 0;               ///< points that passed the filters
   std::size_t downsampled = 0;         ///< after the voxel grid
   std::size_t update_points = 0;       ///< offered to the update (after max_update_points)
@@ -83,7 +84,7 @@ struct LioPointCounts {
   std::size_t map_inserted = 0;        ///< points stored in the map
 };
 
-/// Wall-clock time of each stage [ms].
+/// CPU time of each stage on the calling thread [ms] (independent of other load on the machine).
 struct LioStageTimes {
   double propagate_ms = 0.0;   ///< IMU forward propagation to the scan end
   double undistort_ms = 0.0;   ///< filtering + backward propagation of the points

@@ -1,0 +1,57 @@
+# The `mine` scenario without its smoke zone (generated from config/scenarios/mine.yaml for the
+# LIO evaluation in docs/lio.md): separates the degenerate corridor (Tunnel3) from the smoke.
+# The paper's underground coal mine (Sec. VI): about 280 m in three tunnels.
+#  Tunnel1 (0-95 m): feature-rich (pillars, niches, pipe, cable tray, roof bolts, a side gallery),
+#                    dense smoke over tens of metres near its start (densest at 25 m).
+#  Tunnel2 (95-135 m): smoke-free, feature-sparse, weak texture, one bend.
+#  Tunnel3 (135-280 m): long, straight, smooth, repetitive corridor (geometric degeneracy).
+name: mine_smoke_free
+seed: 20240611
+control_points: 20
+tunnel:
+  width_m: 4.6
+  wall_height_m: 2.3
+  arch_height_m: 1.1
+sections:
+  - {name: Tunnel1, length_m: 30, turn_deg: 0, grade_pct: 1.5, texture: rich, roughness_m: 0.08,
+     pillars_per_100m: 12, niches_per_100m: 6, roof_bolt_spacing_m: 1.2, pipe: true, cable_tray: true}
+  - {name: Tunnel1, length_m: 30, turn_deg: 20, grade_pct: 3.0, texture: rich, roughness_m: 0.08,
+     pillars_per_100m: 10, niches_per_100m: 6, galleries_per_100m: 3.5, roof_bolt_spacing_m: 1.2,
+     pipe: true, cable_tray: true}
+  - {name: Tunnel1, length_m: 35, turn_deg: 0, grade_pct: 0.0, texture: rich, roughness_m: 0.07,
+     pillars_per_100m: 10, niches_per_100m: 5, roof_bolt_spacing_m: 1.2, pipe: true, cable_tray: true}
+  - {name: Tunnel2, length_m: 40, turn_deg: -25, grade_pct: -1.0, texture: weak, roughness_m: 0.03,
+     pillars_per_100m: 2, cable_tray: true}
+  - {name: Tunnel3, length_m: 145, turn_deg: 0, grade_pct: 0.0, texture: repetitive,
+     roughness_m: 0.004, roof_bolt_spacing_m: 1.0}
+slip:
+  - {start_m: 150, end_m: 165, slip_ratio: 0.15, lateral_mps: 0.03}
+trajectory:
+  speed_mps: 0.3
+  accel_time_s: 4
+  still_start_s: 2
+  still_end_s: 1
+  lateral_offset_m: 0.2
+  sensor_height_m: 0.6
+  max_yaw_rate_radps: 0.2
+  start_position_m: [-6.261, 1.222, -0.332]
+  start_heading_deg: 0
+imu:
+  rate_hz: 200
+lidar:
+  rate_hz: 10
+  points_per_scan: 10000
+  fov_horizontal_deg: 70.4
+  fov_vertical_deg: 77.2
+  range_noise_m: 0.02
+radar:
+  rate_hz: 12.5
+  rays_per_scan: 1500
+camera:
+  rate_hz: 10
+  width_px: 320
+  height_px: 256
+  exposure_ms: 10
+wheel:
+  rate_hz: 50
+  scale: 1.02
