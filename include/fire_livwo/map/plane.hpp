@@ -25,15 +25,16 @@ using PlaneCovariance = Eigen::Matrix<double, 6, 6>;
 
 /// A fitted plane with its uncertainty and its extent.
 struct Plane {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      ///< unit normal n (eigenvector of λ0)
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();       ///< centre q = mean of the points (m)
+  // What the match gate reads first sits in the first cache line (normal, centre, radius, flag).
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal n (eigenvector of λ0)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< centre q = mean of the points (m)
+  double radius_m = 0.0;  ///< √λ2, the in-plane extent used by the match gate (m)
+  int num_points = 0;     ///< points in the fit
+  bool is_plane = false;  ///< planarity test passed; covariance is only computed if true
   PlaneCovariance covariance = PlaneCovariance::Zero();   ///< Σ_{n,q}, order (n, q)
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< λ0 ≤ λ1 ≤ λ2 of A (m²)
   Eigen::Vector3d axis_mid = Eigen::Vector3d::UnitY();    ///< in-plane axis of λ1
   Eigen::Vector3d axis_max = Eigen::Vector3d::UnitX();    ///< in-plane axis of λ2
-  double radius_m = 0.0;  ///< √λ2, the in-plane extent used by the match gate (m)
-  int num_points = 0;     ///< points in the fit
-  bool is_plane = false;  ///< planarity test passed; covariance is only computed if true
 };
 
 /// Planarity test of a fit: λ0 < `max_min_eigenvalue_m2` (VoxelMap's planer_threshold), and the

@@ -17,11 +17,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <fire_livwo/map/detail/octree_node.hpp>
+#include <fire_livwo/map/detail/voxel_table.hpp>
 #include <fire_livwo/map/map_point.hpp>
 #include <fire_livwo/map/plane.hpp>
 #include <fire_livwo/map/plane_match.hpp>
@@ -245,16 +245,12 @@ class VoxelMap {
     r.moved = true;
     r.center = center_;
     const double h = config_.local_map_half_size_m;
-    for (auto it = roots_.begin(); it != roots_.end();) {
-      const Eigen::Vector3d c = voxel_center(it->first, config_.voxel_size_m);
-      if ((c - center_).cwiseAbs().maxCoeff() > h) {
-        free_subtree(it->second.node);
-        it = roots_.erase(it);
-        ++r.voxels_removed;
-      } else {
-        ++it;
-      }
-    }
+    r.voxels_removed = roots_.erase_if([&](const VoxelKey& key, const RootVoxel& root) {
+      const Eigen::Vector3d c = voxel_center(key, config_.voxel_size_m);
+      if ((c - center_).cwiseAbs().maxCoeff() <= h) return false;
+      free_subtree(root.node);
+      return true;
+    });
     voxels_removed_ += r.voxels_removed;
     return r;
   }
@@ -268,21 +264,29 @@ class VoxelMap {
     has_center_ = false;
   }
 
+  /// Makes room for about `points` points (node pool and voxel table), so that building a map of
+  /// known size does not reallocate. Optional.
+  void reserve(std::size_t points) {
+    const std::size_t per_node = static_cast<std::size_t>(config_.min_points_to_fit) + 1;
+    nodes_.reserve(nodes_.size() + points / per_node + 16);
+    roots_.reserve(roots_.size() + points / per_node + 16);
+  }
+
   /// Number of root voxels alive.
   std::size_t num_voxels() const { return roots_.size(); }
 
   /// True if the root voxel `key` exists.
-  bool contains(const VoxelKey& key) const { return roots_.count(key) != 0; }
+  bool contains(const VoxelKey& key) const { return roots_.find(key) != nullptr; }
 
   /// The visual-map slot of root voxel `key`, or nullptr if the voxel does not exist.
   VisualPointSlot* visual_slot(const VoxelKey& key) {
-    auto it = roots_.find(key);
-    return it == roots_.end() ? nullptr : &it->second.visual;
+    RootVoxel* root = roots_.find(key);
+    return root == nullptr ? nullptr : &root->visual;
   }
   /// The visual-map slot of root voxel `key`, or nullptr if the voxel does not exist.
   const VisualPointSlot* visual_slot(const VoxelKey& key) const {
-    auto it = roots_.find(key);
-    return it == roots_.end() ? nullptr : &it->second.visual;
+    const RootVoxel* root = roots_.find(key);
+    return root == nullptr ? nullptr : &root->visual;
   }
 
   /// Size figures (walks the whole map: O(nodes)).
@@ -327,7 +331,7 @@ class VoxelMap {
 
  private:
   struct RootVoxel {
-    detail::NodeIndex node;
+    detail::NodeIndex node = detail::kNoNode;
     VisualPointSlot visual;
   };
   struct Best {
@@ -408,17 +412,17 @@ class VoxelMap {
       return r;
     }
     const VoxelKey key = voxel_key_of(point.p_G, config_.voxel_size_m);
-    auto it = roots_.find(key);
-    if (it == roots_.end()) {
+    const RootVoxel* found = roots_.find(key);
+    if (found == nullptr) {
       const detail::NodeIndex idx = alloc_node();
       detail::OctreeNode& root = nodes_[static_cast<std::size_t>(idx)];
       root.center = voxel_center(key, config_.voxel_size_m);
       root.half_size_m = 0.5 * config_.voxel_size_m;
       root.layer = 0;
-      it = roots_.emplace(key, RootVoxel{idx, VisualPointSlot{}}).first;
+      found = roots_.try_emplace(key, RootVoxel{idx, VisualPointSlot{}}).first;
       ++voxels_created_;
     }
-    detail::NodeIndex idx = it->second.node;
+    detail::NodeIndex idx = found->node;
     while (node(idx).split) idx = child_of(idx, node(idx).octant_of(point.p_G));
     detail::OctreeNode& n = node(idx);
     if (n.frozen || static_cast<int>(n.points.size()) >= config_.max_points_per_node) {
@@ -500,8 +504,8 @@ class VoxelMap {
 
   void search_voxel(const VoxelKey& key, const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
                     Best& best) const {
-    const auto it = roots_.find(key);
-    if (it != roots_.end()) search_node(it->second.node, key, p, cov, best);
+    const RootVoxel* root = roots_.find(key);
+    if (root != nullptr) search_node(root->node, key, p, cov, best);
   }
 
   void search_node(detail::NodeIndex idx, const VoxelKey& key, const Eigen::Vector3d& p,
@@ -530,8 +534,8 @@ class VoxelMap {
   template <typename F>
   void for_each_leaf(F&& f) const {
     std::vector<detail::NodeIndex> stack;
-    for (const auto& kv : roots_) {
-      stack.push_back(kv.second.node);
+    roots_.for_each([&](const VoxelKey& key, const RootVoxel& root) {
+      stack.push_back(root.node);
       while (!stack.empty()) {
         const detail::NodeIndex i = stack.back();
         stack.pop_back();
@@ -541,15 +545,15 @@ class VoxelMap {
             if (c != detail::kNoNode) stack.push_back(c);
           }
         } else {
-          f(n, kv.first);
+          f(n, key);
         }
       }
-    }
+    });
   }
 
   VoxelMapConfig config_;
   MatchGate gate_;
-  std::unordered_map<VoxelKey, RootVoxel, VoxelKeyHash> roots_;
+  detail::VoxelTable<RootVoxel> roots_;
   std::vector<detail::OctreeNode> nodes_;
   detail::NodeIndex free_head_ = detail::kNoNode;
   std::vector<detail::NodeIndex> free_stack_;

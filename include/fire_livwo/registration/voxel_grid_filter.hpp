@@ -4,11 +4,11 @@
 /// for it; a centroid of two surfaces would lie on neither). Deterministic: cells come out in the
 /// order of their first point.
 
+#include <fire_livwo/map/detail/voxel_table.hpp>
 #include <fire_livwo/map/voxel_key.hpp>
 
 #include <Eigen/Core>
 #include <cstddef>
-#include <unordered_map>
 #include <vector>
 
 namespace fire_livwo {
@@ -25,8 +25,8 @@ inline std::vector<std::size_t> voxel_grid_indices(const std::vector<Eigen::Vect
     }
     return keep;
   }
-  std::unordered_map<VoxelKey, std::size_t, VoxelKeyHash> cell_of;  // key → slot in `keep`
-  cell_of.reserve(points.size() / 2 + 16);
+  detail::VoxelTable<std::size_t> cell_of;  // key → slot in `keep`
+  cell_of.reserve(points.size() / 4 + 16);
   std::vector<double> best_d2;
   const double inv = 1.0 / cell_m;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -34,13 +34,13 @@ inline std::vector<std::size_t> voxel_grid_indices(const std::vector<Eigen::Vect
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() * inv > 1e15) continue;
     const VoxelKey k = voxel_key_of(p, cell_m);
     const double d2 = (p - voxel_center(k, cell_m)).squaredNorm();
-    const auto [it, added] = cell_of.try_emplace(k, keep.size());
+    const auto [slot, added] = cell_of.try_emplace(k, keep.size());
     if (added) {
       keep.push_back(i);
       best_d2.push_back(d2);
-    } else if (d2 < best_d2[it->second]) {
-      best_d2[it->second] = d2;
-      keep[it->second] = i;
+    } else if (d2 < best_d2[*slot]) {
+      best_d2[*slot] = d2;
+      keep[*slot] = i;
     }
   }
   return keep;

@@ -54,6 +54,7 @@ class VoxelMapRegistration {
     InsertResult finest;
     for (int level = 0; level < config_.pyramid_levels; ++level) {
       maps_.push_back(std::make_unique<VoxelMap>(config_.map_for_level(level)));
+      maps_.back()->reserve(pts.size());
       const InsertResult r = maps_.back()->insert_scan(pts, config_.noise, ScanPose{});
       if (level == 0) finest = r;
     }

@@ -30,19 +30,20 @@ inline constexpr NodeIndex kNoNode = -1;
 ///  refit_every_points), or split into 8 children when not planar and layer < max_layer, or a
 ///  non-planar leaf at max_layer → frozen once it holds max_points_per_node points.
 struct OctreeNode {
-  Plane plane;                                       ///< latest fit (is_plane tells if usable)
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< node centre (m)
-  double half_size_m = 0.0;                          ///< half the node edge (m)
+  // Traversal state first (one cache line with the children), the bulky plane last.
+  bool fitted = false;     ///< a fit has been done
+  bool split = false;      ///< children hold the points
+  bool frozen = false;     ///< mature: accepts no more points
+  bool queued = false;     ///< waiting in VoxelMap's settle queue
+  std::int32_t layer = 0;  ///< 0 = root voxel
   std::array<NodeIndex, 8> children{kNoNode, kNoNode, kNoNode, kNoNode,
                                     kNoNode, kNoNode, kNoNode, kNoNode};  ///< octants
-  std::vector<StoredPoint> points;  ///< points of a leaf (empty once split)
-  std::int32_t layer = 0;           ///< 0 = root voxel
-  std::int32_t new_points = 0;      ///< points since the last fit
-  bool fitted = false;              ///< a fit has been done
-  bool split = false;               ///< children hold the points
-  bool frozen = false;              ///< mature: accepts no more points
-  bool queued = false;              ///< waiting in VoxelMap's settle queue
-  NodeIndex next_free = kNoNode;    ///< free-list link while the slot is unused
+  std::int32_t new_points = 0;                       ///< points since the last fit
+  NodeIndex next_free = kNoNode;                     ///< free-list link while the slot is unused
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< node centre (m)
+  double half_size_m = 0.0;                          ///< half the node edge (m)
+  std::vector<StoredPoint> points;                   ///< points of a leaf (empty once split)
+  Plane plane;                                       ///< latest fit (is_plane tells if usable)
 
   /// Octant (0..7) of `p` relative to the node centre: bit 2 = x, bit 1 = y, bit 0 = z above.
   int octant_of(const Eigen::Vector3d& p) const {
