@@ -360,6 +360,7 @@ void run(const RunOptions& o) {
   // Outputs.
   const fs::path out(o.out);
   write_tum((out / "trajectory.tum").string(), estimate);
+  if (sim) write_tum((out / "ground_truth.tum").string(), gt.poses);  // to score other systems
   save_map_pcd((out / "map.pcd").string(), lio.map());
   {
     std::ofstream csv(out / "frames.csv");
@@ -454,8 +455,8 @@ void run(const RunOptions& o) {
               wall_realtime_factor, sim ? "simulation" : "bag reading");
   std::printf("frame time      median %.2f ms, p99 %.2f ms\n", percentile(frame_ms, 0.5),
               percentile(frame_ms, 0.99));
-  std::printf("outputs         %s/{trajectory.tum, map.pcd, frames.csv, summary.json}\n",
-              o.out.c_str());
+  std::printf("outputs         %s/{trajectory.tum, map.pcd, frames.csv, summary.json%s}\n",
+              o.out.c_str(), sim ? ", ground_truth.tum" : "");
 }
 
 void add_run(CLI::App& sub) {

@@ -9,3 +9,16 @@ if(TARGET fire_livwo::sim)
 endif()
 fire_livwo_add_test(test_lio_synthetic SOURCES test_lio_synthetic.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_frame_assembler SOURCES test_frame_assembler.cpp LIBS fire_livwo::fusion)
+
+# The `fire_livwo run` command end to end on the clip, and a mode that does not exist.
+if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
+  add_test(NAME fire_livwo_run_lio_clip
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                   -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_lio_clip
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_summary.cmake)
+  add_test(NAME fire_livwo_run_unknown_mode
+           COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
+                   --mode livr --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)
+  set_tests_properties(fire_livwo_run_unknown_mode PROPERTIES WILL_FAIL TRUE)
+endif()
