@@ -6,12 +6,16 @@
 //    simulated time; the counter `x_realtime` is simulated seconds per wall-clock second.
 //    Slices (the stream starts where the slice starts): 0 = t 0–60 s (standing, then Tunnel1's
 //    smoke zone), 1 = t 300–360 s (Tunnel2/Tunnel3), 2 = t 800–860 s (Tunnel3).
+//    `x_realtime_cpu` is the same per second of this process's CPU time.
 //  - BM_Lidar / BM_Camera / BM_Radar / BM_Imu / BM_Wheel: one measurement of one sensor at poses
-//    spread over the whole route (every 7 s); the per-sensor cost. BM_Camera reports the ray
+//    spread over the whole route (every 7 s); the per-sensor cost. `share_of_realtime` = cost of
+//    one measurement × the sensor's rate: the fraction of one core that sensor needs to keep up
+//    with real time (the shares add up to 1 / real-time ratio). BM_Camera reports the ray
 //    caster's `rays_per_s`, BM_Lidar its `beams_per_s`.
 //  - BM_WorldBuild: building the mine mesh and the embree scene (a one-off cost per run).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <vector>
 
 #include <fire_livwo/sim/camera_model.hpp>
@@ -24,6 +28,12 @@
 namespace fl = fire_livwo;
 
 namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 /// The mine scenario, its world and trajectory, built once for the per-sensor benchmarks.
 struct Mine {
@@ -46,7 +56,7 @@ void BM_MineStream(benchmark::State& state) {
   const double t_begin = starts[state.range(0)];
   const double slice = 60.0;
   const fl::Scenario sc = fl::resolve_scenario("mine");
-  double simulated = 0.0;
+  double simulated = 0.0, cpu = 0.0;
   std::size_t messages = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -55,14 +65,19 @@ void BM_MineStream(benchmark::State& state) {
     opt.max_duration_s = t_begin + slice;
     fl::Simulator sim(sc, opt);  // world build excluded (BM_WorldBuild)
     state.ResumeTiming();
+    const double c0 = cpu_seconds();
     fl::Measurement m;
     while (sim.next(m)) {
       ++messages;
       benchmark::DoNotOptimize(m);
     }
+    cpu += cpu_seconds() - c0;
     simulated += sim.end_time() - t_begin;
   }
+  // Simulated seconds per second: of wall-clock time, and of this process's CPU time (the
+  // figure that does not depend on what else the machine runs).
   state.counters["x_realtime"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["x_realtime_cpu"] = simulated / cpu;
   state.counters["msgs_per_s"] =
       benchmark::Counter(static_cast<double>(messages), benchmark::Counter::kIsRate);
 }
@@ -83,7 +98,7 @@ void BM_Lidar(benchmark::State& state) {
   state.counters["beams_per_s"] =
       benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
   state.counters["share_of_realtime"] = benchmark::Counter(
-      mine.sc.lidar.rate_hz * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / mine.sc.lidar.rate_hz,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Lidar)->Unit(benchmark::kMillisecond);
@@ -98,7 +113,7 @@ void BM_Camera(benchmark::State& state) {
   state.counters["rays_per_s"] =
       benchmark::Counter(static_cast<double>(cam.rays_cast()), benchmark::Counter::kIsRate);
   state.counters["share_of_realtime"] = benchmark::Counter(
-      mine.sc.camera.rate_hz * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / mine.sc.camera.rate_hz,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Camera)->Unit(benchmark::kMillisecond);
@@ -111,7 +126,7 @@ void BM_Radar(benchmark::State& state) {
     benchmark::DoNotOptimize(radar.scan(mine.traj.at(mine.times[i++ % mine.times.size()])));
   }
   state.counters["share_of_realtime"] = benchmark::Counter(
-      mine.sc.radar.rate_hz * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / mine.sc.radar.rate_hz,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Radar)->Unit(benchmark::kMillisecond);
@@ -127,7 +142,7 @@ void BM_Imu(benchmark::State& state) {
     if (t > mine.traj.duration()) t = 0.0, imu = fl::ImuSimulator(mine.sc);
   }
   state.counters["share_of_realtime"] = benchmark::Counter(
-      mine.sc.imu.rate_hz * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / mine.sc.imu.rate_hz,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Imu)->Unit(benchmark::kMicrosecond);
@@ -143,7 +158,7 @@ void BM_Wheel(benchmark::State& state) {
     if (t > mine.traj.duration()) t = 0.0;
   }
   state.counters["share_of_realtime"] = benchmark::Counter(
-      mine.sc.wheel.rate_hz * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / mine.sc.wheel.rate_hz,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Wheel)->Unit(benchmark::kMicrosecond);

@@ -29,6 +29,18 @@ CameraSimulator::CameraSimulator(const Scenario& scenario, const World& world,
           Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
     }
   }
+  for (int v0 = 0; v0 < K_.height; v0 += 4) {
+    for (int u0 = 0; u0 < K_.width; u0 += 4) {
+      for (int v = v0; v < std::min(v0 + 4, K_.height); ++v) {
+        for (int u = u0; u < std::min(u0 + 4, K_.width); ++u) {
+          order_.push_back(static_cast<std::size_t>(v * K_.width + u));
+        }
+      }
+    }
+  }
+  dirs_.resize(order_.size());
+  hits_.resize(order_.size());
+  found_.resize(order_.size());
 }
 
 Image CameraSimulator::render(const TrajectoryState& x, CameraTruth* truth) {
@@ -52,12 +64,16 @@ Image CameraSimulator::render(const TrajectoryState& x, CameraTruth* truth) {
   // Airlight: the smoke is lit by the robot's own lamps, so A scales with the exposure too.
   const double A = std::min(1.0, smoke_.airlight(s0) * exposure_gain);
   double t_sum = 0.0;
-  for (std::size_t i = 0; i < rays_C_.size(); ++i) {
-    const Eigen::Vector3d dir = R_G_C * rays_C_[i];
-    RayHit hit;
+  for (std::size_t k = 0; k < order_.size(); ++k) dirs_[k] = R_G_C * rays_C_[order_[k]];
+  world_.intersect_many(origin, dirs_.data(), dirs_.size(), kMaxDepth, hits_.data(),
+                        found_.data());
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const std::size_t i = order_[k];
+    const Eigen::Vector3d& dir = dirs_[k];
+    const RayHit& hit = hits_[k];
     double J = 0.0;
     double depth = kMaxDepth;
-    if (world_.intersect(origin, dir, kMaxDepth, hit)) {
+    if (found_[k]) {
       depth = hit.range;
       const double rho = world_.albedo(hit);
       const double cos_i = std::abs(hit.normal.dot(dir));

@@ -367,20 +367,69 @@ bool World::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  fill_hit(origin, dir, rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v,
+           Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), hit);
+  return true;
+}
+
+void World::fill_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar,
+                     unsigned prim, float u_bary, float v_bary, Eigen::Vector3d n,
+                     RayHit& hit) const {
   const TriangleMesh& m = impl_->mesh;
-  const std::size_t tri = rh.hit.primID;
-  hit.range = static_cast<double>(rh.ray.tfar);
+  const std::size_t tri = prim;
+  hit.range = static_cast<double>(tfar);
   hit.point = origin + hit.range * dir;
-  Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
   n.normalize();
   if (n.dot(dir) > 0.0) n = -n;
   hit.normal = n;
   hit.material = m.materials[tri];
   hit.texture = m.textures[tri];
   const auto& t = m.triangles[tri];
-  const double u = rh.hit.u, v = rh.hit.v;
+  const double u = u_bary, v = v_bary;
   hit.s = (1.0 - u - v) * m.vertex_s[t[0]] + u * m.vertex_s[t[1]] + v * m.vertex_s[t[2]];
-  return true;
+}
+
+void World::intersect_many(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs,
+                           std::size_t n, double max_range, RayHit* hits,
+                           std::uint8_t* found) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const auto ox = static_cast<float>(origin.x()), oy = static_cast<float>(origin.y()),
+             oz = static_cast<float>(origin.z());
+  for (std::size_t base = 0; base < n; base += 16) {
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    const std::size_t lanes = std::min<std::size_t>(16, n - base);
+    for (std::size_t k = 0; k < 16; ++k) {
+      const bool on = k < lanes;
+      valid[k] = on ? -1 : 0;
+      const Eigen::Vector3d& d = dirs[base + (on ? k : 0)];
+      rh.ray.org_x[k] = ox;
+      rh.ray.org_y[k] = oy;
+      rh.ray.org_z[k] = oz;
+      rh.ray.dir_x[k] = static_cast<float>(d.x());
+      rh.ray.dir_y[k] = static_cast<float>(d.y());
+      rh.ray.dir_z[k] = static_cast<float>(d.z());
+      rh.ray.tnear[k] = 0.0f;
+      rh.ray.tfar[k] = static_cast<float>(max_range);
+      rh.ray.mask[k] = 0xFFFFFFFFu;
+      rh.ray.flags[k] = 0;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.id[k] = static_cast<unsigned>(k);
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &ctx, &rh);
+    for (std::size_t k = 0; k < lanes; ++k) {
+      const std::size_t i = base + k;
+      found[i] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      if (found[i]) {
+        fill_hit(origin, dirs[i], rh.ray.tfar[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k],
+                 Eigen::Vector3d(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]), hits[i]);
+      }
+    }
+  }
 }
 
 double World::albedo(const RayHit& hit) const {

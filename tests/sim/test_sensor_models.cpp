@@ -129,6 +129,37 @@ TEST(Lidar, PatternCoversTheFieldOfViewAndNeverRepeats) {
   EXPECT_GT((lidar.beam_direction(0.01, 0) - lidar.beam_direction(0.11, 0)).norm(), 1e-3);
 }
 
+TEST(World, PacketRaysHitWhatSingleRaysHit) {
+  const Scenario sc = resolve_scenario("room");
+  const World world(sc);
+  const Trajectory traj(sc);
+  const TrajectoryState x = traj.at(12.0);
+  std::vector<Eigen::Vector3d> dirs;
+  Random rng(5);
+  for (int i = 0; i < 1000; ++i) {  // 37 ragged packets of mixed coherence
+    dirs.push_back(x.R_G_I * Eigen::Vector3d(1.0, rng.uniform(-1, 1), rng.uniform(-0.8, 0.8)).normalized());
+  }
+  dirs.push_back(Eigen::Vector3d(0, 0, -1));  // straight down onto the floor
+  std::vector<RayHit> hits(dirs.size());
+  std::vector<std::uint8_t> found(dirs.size());
+  world.intersect_many(x.p_G_I, dirs.data(), dirs.size(), 30.0, hits.data(), found.data());
+  int matched = 0, edge = 0;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    RayHit single;
+    const bool ok = world.intersect(x.p_G_I, dirs[i], 30.0, single);
+    ASSERT_EQ(ok, found[i] != 0) << i;
+    if (!ok) continue;
+    EXPECT_NEAR(hits[i].range, single.range, 1e-4) << i;
+    EXPECT_EQ(hits[i].material, single.material) << i;
+    // A ray through a shared edge may report either triangle (another relief normal).
+    if (hits[i].normal.dot(single.normal) < 1.0 - 1e-6) ++edge;
+    ++matched;
+  }
+  EXPECT_GT(matched, 900);
+  EXPECT_LE(edge, matched / 100);
+  EXPECT_NEAR(hits.back().range, sc.trajectory.sensor_height_m, 0.05);
+}
+
 TEST(Camera, TransmittanceAtKnownDepthIsExpMinusBetaD) {
   Scenario sc = resolve_scenario("corridor");
   sc.noiseless = true;

@@ -42,6 +42,10 @@ class CameraSimulator {
   const SmokeField& smoke_;
   const CentreLine& line_;
   std::vector<Eigen::Vector3d> rays_C_;  // unit ray per pixel (undistorted), camera frame
+  std::vector<std::size_t> order_;       // pixels in 4×4 tiles: one 16-ray packet per tile
+  std::vector<Eigen::Vector3d> dirs_;    // per frame, in order_: ray directions in G
+  std::vector<RayHit> hits_;             // per frame, in order_
+  std::vector<std::uint8_t> found_;      // per frame, in order_
   Random rng_;
   std::size_t rays_ = 0;
   double s_hint_ = 0.0;

@@ -76,6 +76,10 @@ class World {
   /// Casts a unit-direction ray; true and `hit` filled when a surface lies within max_range.
   bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range,
                  RayHit& hit) const;
+  /// Casts n unit rays from one origin in packets of 16 (much faster than intersect() for
+  /// coherent rays, e.g. a camera's in small tiles): found[i] says whether hits[i] was filled.
+  void intersect_many(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs, std::size_t n,
+                      double max_range, RayHit* hits, std::uint8_t* found) const;
   /// Diffuse albedo at a hit (procedural texture by material and texture class) [0..1].
   [[nodiscard]] double albedo(const RayHit& hit) const;
   /// The mesh that was ray cast.
@@ -87,6 +91,9 @@ class World {
   [[nodiscard]] int clutter_near(double s, double half_window) const;
 
  private:
+  void fill_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar,
+                unsigned prim, float u, float v, Eigen::Vector3d n, RayHit& hit) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
