@@ -38,8 +38,9 @@ class PlaneAssociationModel {
 
   /// Pose covariance (δθ [rad], δp [m]) added to the association gate; zero for the sensor noise
   /// alone.
-  /// While it is non-zero, each point searches every voxel within 3σ of that uncertainty (capped
-  /// at `max_search_m` metres), VoxelMap::find_plane_within.
+  /// While it is non-zero and `max_search_m` > 0, each point searches every voxel within 3σ of
+  /// that uncertainty (capped at `max_search_m` metres), VoxelMap::find_plane_within; otherwise
+  /// the ordinary find_plane() (home voxel and neighbour fallback).
   void set_gate_pose_covariance(const Eigen::Matrix<double, 6, 6>& P, double max_search_m = 1.0) {
     P_gate_ = P;
     max_search_m_ = max_search_m;
@@ -62,13 +63,13 @@ class PlaneAssociationModel {
       const Vec3d p_T = R * ps + t;
       const Mat3d cov_meas = R * (*cov_S_)[i] * R.transpose();
       Mat3d cov_gate = cov_meas;
-      if (widen) {
+      if (widen && max_search_m_ > 0.0) {
         const Mat3d A = -R * so3::hat(ps);  // ∂p_T/∂δθ
         const Mat3d AP_rp = A * P_rp;
         cov_gate += A * P_rr * A.transpose() + AP_rp + AP_rp.transpose() + P_pp;
       }
       bool found = false;
-      if (widen) {
+      if (widen && max_search_m_ > 0.0) {
         // Search as far as the pose uncertainty can move the point (3σ), at most max_search_m_.
         const double r =
             std::min(3.0 * std::sqrt((cov_gate - cov_meas).diagonal().maxCoeff()), max_search_m_);

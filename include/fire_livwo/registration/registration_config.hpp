@@ -33,16 +33,17 @@ struct RegistrationConfig {
   /// Factor applied to the gate widening after every iteration (annealing towards the sensor
   /// noise alone), in (0, 1). The widening is dropped once it falls below 1e-3 of the initial one.
   double gate_decay = 0.5;
-  /// While the gate is widened each point searches every root voxel within 3σ of the pose
-  /// uncertainty (VoxelMap::find_plane_within), at most this far (m).
+  /// In the coarse phase each point searches every root voxel within 3σ of the pose uncertainty
+  /// (VoxelMap::find_plane_within), at most this far (m). 0 disables the wide search.
   double max_search_m = 1.0;
-  /// While the gate is widened only this many source points (an even subsample) are used: the
-  /// coarse steps need few points, the wide search is the costly part. 0 uses every point.
+  /// While the gate is wider than a tenth of the initial uncertainty (the coarse phase) only this
+  /// many source points (an even subsample) are used, with the wide search: the coarse steps need
+  /// few points, the wide search is the costly part. 0 uses every point.
   int coarse_max_points = 1500;
   /// Converged when a step moves the pose by less than this (m) ...
-  double convergence_translation_m = 5e-4;
+  double convergence_translation_m = 1e-3;
   /// ... and rotates it by less than this (deg), with the gate widening annealed away.
-  double convergence_rotation_deg = 5e-3;
+  double convergence_rotation_deg = 1e-2;
   /// Fewer matched points than this: no step (the result says why).
   int min_matches = 30;
   /// Noise of the sensor that took both clouds (range and beam-direction σ).

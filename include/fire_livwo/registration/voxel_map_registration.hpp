@@ -134,8 +134,12 @@ class VoxelMapRegistration {
       PlaneAssociationModel<PoseState> coarse(map, subsample ? p_sub : p_S,
                                               subsample ? cov_sub : cov_S);
       for (int it = 0; it < config_.max_iterations_per_level; ++it) {
-        PlaneAssociationModel<PoseState>& model = gate_scale > 0.0 ? coarse : fine;
-        model.set_gate_pose_covariance(gate_covariance(gate_scale), config_.max_search_m);
+        // Coarse phase (gate wider than kCoarseGate of the initial uncertainty): few points, wide
+        // search. Then every point, ordinary search, gate still widened until annealed.
+        const bool coarse_phase = gate_scale > kCoarseGate;
+        PlaneAssociationModel<PoseState>& model = coarse_phase ? coarse : fine;
+        model.set_gate_pose_covariance(gate_covariance(gate_scale),
+                                       coarse_phase ? config_.max_search_m : 0.0);
         acc.reset();
         model.accumulate(x, it, acc);
         if (acc.counts().factors_used < config_.min_matches) {
@@ -155,6 +159,12 @@ class VoxelMapRegistration {
         const bool small = delta.head<3>().norm() < tol_r && delta.tail<3>().norm() < tol_t;
         const bool annealed = gate_scale == 0.0;
         gate_scale = gate_scale * config_.gate_decay < 1e-3 ? 0.0 : gate_scale * config_.gate_decay;
+        // A widened-gate step under 5 mm and 0.03° means the coarse phase has settled: drop the
+        // widening at once instead of annealing it step by step.
+        if (gate_scale > 0.0 && delta.tail<3>().norm() < 0.005 &&
+            delta.head<3>().norm() < 0.03 * deg) {
+          gate_scale = 0.0;
+        }
         if (small && (annealed || level > 0)) {
           if (level == 0) result.status = RegistrationStatus::kConverged;
           break;
@@ -186,6 +196,8 @@ class VoxelMapRegistration {
   }
 
  private:
+  static constexpr double kCoarseGate = 0.1;
+
   Eigen::Matrix<double, 6, 6> gate_covariance(double scale) const {
     Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
     if (scale == 0.0) return P;
