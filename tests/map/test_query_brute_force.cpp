@@ -119,6 +119,56 @@ TEST(QueryBruteForce, RandomMapsSamePlaneFound) {
   EXPECT_GT(negative, total / 2);
 }
 
+// find_plane_within(): the most likely gated plane over every root voxel meeting the query cube,
+// against a brute-force scan of every exported plane whose voxel box meets the cube.
+TEST(QueryBruteForce, WideQueryMatchesBruteForce) {
+  std::mt19937 rng(77);
+  VoxelMapConfig cfg;
+  VoxelMap map(cfg);
+  std::uniform_real_distribution<double> uc(-3.0, 3.0), uh(0.05, 0.4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<MapPoint> pts;
+  for (int k = 0; k < 250; ++k) {
+    const Eigen::Vector3d c(uc(rng), uc(rng), uc(rng));
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d a = n.unitOrthogonal();
+    auto patch = plane_patch(rng, c, a, n.cross(a), uh(rng), uh(rng), 60, 0.004);
+    pts.insert(pts.end(), patch.begin(), patch.end());
+  }
+  map.insert(pts);
+  const auto planes = map.export_planes();
+  std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+  std::uniform_real_distribution<double> ur(0.0, 1.2), us(0.01, 0.3);
+  std::size_t found = 0, outside_home = 0;
+  for (int q = 0; q < 1500; ++q) {
+    const Eigen::Vector3d p = pts[pick(rng)].p_G + 0.3 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const double radius = ur(rng);
+    const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * std::pow(us(rng), 2);
+    double best = -1.0;
+    const ExportedPlane* want = nullptr;
+    for (const auto& e : planes) {
+      if (box_distance(p, e.voxel, cfg.voxel_size_m).maxCoeff() > radius) continue;
+      PlaneMatch m;
+      if (match_plane(e.plane, p, cov, cfg.gate(), m) && m.likelihood > best) {
+        best = m.likelihood;
+        want = &e;
+      }
+    }
+    PlaneMatch m;
+    const bool ok = map.find_plane_within(p, cov, radius, m);
+    ASSERT_EQ(ok, want != nullptr) << "query " << p.transpose() << " r " << radius;
+    if (!ok) continue;
+    ++found;
+    EXPECT_EQ(m.voxel, want->voxel);
+    EXPECT_EQ(m.center, want->plane.center);
+    EXPECT_DOUBLE_EQ(m.likelihood, best);
+    EXPECT_EQ(m.from_neighbor, m.voxel != voxel_key_of(p, cfg.voxel_size_m));
+    outside_home += m.from_neighbor ? 1 : 0;
+  }
+  EXPECT_GT(found, 500u);
+  EXPECT_GT(outside_home, 100u);  // the wide search reached beyond the home voxel
+}
+
 // The bug avoided: VoxelMap/FAST-LIVO2 compare the point in voxel units with the voxel centre in
 // metres, so far from the origin the "near face" test always points the same way (at x = 10.52 m,
 // 21.04 voxel units > 10.75 m + 0.125 m: they search voxel 22). A wall just below x = 10.5 m must
