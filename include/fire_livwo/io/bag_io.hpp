@@ -7,7 +7,7 @@
 /// | ImuSample  | sensor_msgs/Imu | angular_velocity, linear_acceleration (orientation unknown: covariance[0] = −1) |
 /// | LidarScan  | sensor_msgs/PointCloud2 | Velodyne layout: float32 x, y, z, intensity, uint16 ring, float32 time (s since header.stamp = scan start); point_step 22 |
 /// | RadarScan  | sensor_msgs/PointCloud2 | float32 x, y, z, doppler (range rate, positive receding), power; point_step 20 |
-/// | Image      | sensor_msgs/Image | mono8 (rgb8, bgr8 also read); header.stamp = mid-exposure |
+/// | Image      | sensor_msgs/Image | mono8 (rgb8, bgr8 also read); header.stamp = mid-exposure; the exposure time goes to the sibling topic `<camera namespace>/exposure` (std_msgs/Float64, same bag time) |
 /// | WheelTwist | nav_msgs/Odometry | twist.twist.linear = v_W, twist.twist.angular.z = yaw rate; twist.covariance[35] < 0 marks "no yaw rate" |
 ///
 /// The reader accepts other PointCloud2 layouts by field name (any order, point_step with
@@ -17,8 +17,9 @@
 /// `velocity`, `v_r`) gives 0 and without `power` (also `snr`, `rcs`, `intensity`) 0. Layouts in
 /// docs/file_formats.md.
 ///
-/// Topics and frames are fixed by BagTopics; frame ids written: imu, lidar, radar, camera,
-/// wheel (child), odom (parent of the wheel odometry).
+/// Topics are set by BagTopics; frame ids written: imu, lidar, radar, camera, wheel (child),
+/// odom (parent of the wheel odometry). Stamps are rounded to 1 ns; a stamp that is a whole
+/// number of nanoseconds reads back bit-exactly, and so do all float and double fields.
 
 #include <cstddef>
 #include <memory>
@@ -64,20 +65,23 @@ struct BagReadReport {
   std::size_t messages_read = 0;          ///< measurements returned by next()
   std::size_t skipped_unknown_topic = 0;  ///< messages on topics not in BagTopics (or wrong type)
   std::size_t skipped_malformed = 0;      ///< messages that failed to decode or validate
-  std::size_t skipped_backwards = 0;      ///< messages stamped before an earlier one of their topic
+  std::size_t skipped_backwards = 0;      ///< stamped before the previous one of their topic, or
+                                          ///< more than 1 s behind what was already returned
   std::vector<std::string> problems;      ///< the first few problems, each naming topic, stamp, reason
 };
 
-/// Reads the five sensors' topics of a bag in time order (bag time = header stamp when written
-/// by BagWriter). Never crashes on a corrupt bag: a message that fails to decode, has an
-/// inconsistent layout (point_step, data size, image step) or goes backwards in time on its
-/// topic is skipped, counted and reported. NaN/Inf point coordinates are data: they pass
-/// through unchanged.
+/// Reads the five sensors' topics of a bag in header-stamp order (ties: IMU, LiDAR, radar,
+/// camera, wheel), re-sorting within a 1 s window so that recorded bags (a scan stored at its
+/// end) come out ordered. Never crashes on a corrupt bag: the file's structure is checked with
+/// bounds-checked reads before librosbag-storage reads it; a message that fails to decode, has
+/// an inconsistent layout (point_step, data size, image step), a zero stamp recorded at a real
+/// time, or goes backwards in time is skipped, counted and reported. NaN/Inf point coordinates
+/// are data: they pass through unchanged.
 class BagReader {
  public:
   /// Opens and indexes the bag.
-  /// @throws std::runtime_error naming the path when the file cannot be opened or its index is
-  ///         unreadable (e.g. a truncated bag).
+  /// @throws std::runtime_error naming the path when the file cannot be opened, is not a ROS
+  ///         bag 2.0, or its index or records are damaged (e.g. a truncated bag).
   explicit BagReader(const std::string& path, BagTopics topics = {});
   ~BagReader();
   BagReader(const BagReader&) = delete;
