@@ -196,8 +196,9 @@ class VoxelMap {
   /// the cube of half-edge `radius_m` (m) around `p_G` — for associations under a large pose
   /// uncertainty (e.g. the first iterations of a registration from a rough guess), where the
   /// right plane may lie several voxels away. No preference for the home voxel; from_neighbor
-  /// says whether the plane lies outside it. radius_m ≤ 0 searches the home voxel only. Returns
-  /// false (match untouched) when no plane passes or the input is not finite.
+  /// says whether the plane lies outside it. radius_m ≤ 0 searches the home voxel only. Cost:
+  /// (2·radius_m/voxel_size_m + 1)³ voxel look-ups at most, so keep the radius to a few voxels.
+  /// Returns false (match untouched) when no plane passes or the input is not finite.
   bool find_plane_within(const Eigen::Vector3d& p_G, const Eigen::Matrix3d& cov_p_G,
                          double radius_m, PlaneMatch& match) const {
     if (!p_G.allFinite() || !cov_p_G.allFinite() || !std::isfinite(radius_m) ||
