@@ -1,6 +1,6 @@
 // One LIO frame on a 10 Hz Livox-AVIA-like scan (10 000 points) of the simulated `mine`
 // scenario, after a warm-up of 100 frames; target: median ≤ 5 ms on one core. The argument is
-// LioConfig::max_update_points (the default 1200 and half / double of it as a baseline of the
+// LioConfig::max_update_points (the default 1800 and half / double of it as a baseline of the
 // cost-accuracy trade). Counters: frame median and p99, and the per-stage medians [ms].
 #include <benchmark/benchmark.h>
 
@@ -99,9 +99,9 @@ void BM_LioFrame(benchmark::State& state) {
   state.counters["frames_not_ok"] = not_ok;
 }
 BENCHMARK(BM_LioFrame)
-    ->Arg(600)
-    ->Arg(1200)
-    ->Arg(2400)
+    ->Arg(900)
+    ->Arg(1800)
+    ->Arg(3600)
     ->Iterations(static_cast<benchmark::IterationCount>(kMeasured))
     ->Unit(benchmark::kMillisecond);
 

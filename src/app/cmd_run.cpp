@@ -482,9 +482,9 @@ void add_run(CLI::App& sub) {
       ->check(CLI::PositiveNumber);
   sub.add_option("--max-err-pct", o->max_err_pct, "... and above this % of the distance")
       ->check(CLI::PositiveNumber);
-  sub.add_option("--downsample", o->downsample_m, "LIO downsampling cell [m] (default 0.25)")
+  sub.add_option("--downsample", o->downsample_m, "LIO downsampling cell [m] (default 0.2)")
       ->check(CLI::PositiveNumber);
-  sub.add_option("--max-points", o->max_points, "LIO points per update (default 1200)")
+  sub.add_option("--max-points", o->max_points, "LIO points per update (default 1800)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--min-intensity", o->min_intensity,
                  "LIO: drop points below this intensity (default 0: keep all)")

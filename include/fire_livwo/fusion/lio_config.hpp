@@ -40,10 +40,10 @@ struct LioConfig {
   /// Points with a lower intensity are dropped (counted as low intensity); 0 keeps all. Smoke
   /// and dust echoes are weak, so a floor removes many of them (and grazing wall returns too).
   double min_intensity = 0.0;
-  double downsample_voxel_m = 0.25;  ///< edge of the downsampling grid cell (m), > 0
-  int max_update_points = 1200;      ///< cap on points in the update (evenly spread), ≥ 1
-  int min_scan_points = 30;          ///< fewer valid points: the scan is too sparse (no update)
-  int min_matched_points = 20;       ///< fewer plane matches: no update
+  double downsample_voxel_m = 0.2;  ///< edge of the downsampling grid cell (m), > 0
+  int max_update_points = 1800;     ///< cap on points in the update (evenly spread), ≥ 1
+  int min_scan_points = 30;         ///< fewer valid points: the scan is too sparse (no update)
+  int min_matched_points = 20;      ///< fewer plane matches: no update
 
   IeskfOptions ieskf{4, 1.0e-3};  ///< iterations and convergence (FAST-LIO2: ≤ 4, 1e-3)
   LidarNoiseModel lidar_noise;    ///< range / bearing noise of the LiDAR points
