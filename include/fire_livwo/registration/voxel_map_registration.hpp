@@ -59,7 +59,7 @@ class VoxelMapRegistration {
       if (level == 0) finest = r;
     }
     finest.dropped_non_finite += non_finite;
-    target_planes_ = maps_.empty() ? 0 : maps_.front()->export_planes().size();
+    target_planes_ = maps_.empty() ? 0 : maps_.front()->stats().planes;
     return finest;
   }
 
