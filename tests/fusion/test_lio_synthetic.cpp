@@ -74,3 +74,29 @@ TEST(LioSynthetic, UndistortionAndUpdateRecoverKnownPose) {
 
 }  // namespace
 }  // namespace fire_livwo
+
+namespace fire_livwo {
+namespace {
+
+// min_intensity drops weak echoes and counts them; a scan left empty gives no update.
+TEST(LioSynthetic, IntensityFloorDropsAndCounts) {
+  const test::Scene scene;
+  const test::Motion motion;
+  LioConfig config;
+  config.min_intensity = 1.0;  // the synthetic scans carry intensity 0
+  LioOdometry lio(config, Pose{});
+  FrameAssembler assembler;
+  for (int k = 0; k <= 400; ++k) assembler.add(motion.imu(k / 400.0));
+  assembler.add(test::synthetic_scan(scene, motion, Pose{}, 0.6, 500, 0.1));
+  LioFrame frame;
+  ASSERT_TRUE(assembler.next(frame));
+  const LioFrameResult r = lio.process(frame);
+  EXPECT_EQ(r.status, LioStatus::kNoUpdate);
+  EXPECT_EQ(r.reason, LioNoUpdateReason::kEmptyScan);
+  EXPECT_GT(r.counts.points_in, 0u);
+  EXPECT_EQ(r.counts.dropped_intensity, r.counts.points_in);
+  EXPECT_FALSE(lio.map().stats().points > 0);
+}
+
+}  // namespace
+}  // namespace fire_livwo
