@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
-# The main job on the built-in default: installs what is missing, builds (Release) and runs.
-#   bash scripts/main.sh [--out DIR]
-# Today the most complete end-to-end program is the core demo (IMU + position-fix fusion on the
-# 18-DoF iterated ESKF). When the simulated-mine pipeline lands this command will run
-# `fire_livwo run --scenario mine` instead; the command itself stays the same.
+# The main job on the built-in default: installs what is missing, builds (Release) and runs the
+# odometry on the simulated mine (the paper's three tunnels, smoke and degenerate corridor),
+# simulated in-process, then prints the scores.
+#   bash scripts/main.sh [--out DIR] [more `fire_livwo run` options]
+# Today the pipeline is the LiDAR-inertial slice (--mode lio); the command stays the same when the
+# radar, wheel and vision modes land.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$root/out/main"
-if [ "${1:-}" = "--out" ] && [ -n "${2:-}" ]; then out="$2"; fi
+if [ "${1:-}" = "--out" ] && [ -n "${2:-}" ]; then out="$2"; shift 2; fi
 bash "$root/scripts/setup.sh"
 dir="$(bash "$root/scripts/build.sh" release | tail -n 1)"
 mkdir -p "$out"
-echo "main: the simulated-mine pipeline (fire_livwo run --scenario mine) is not built yet;"
-echo "main: running the most complete end-to-end program that exists: the core fusion demo."
-"$dir/examples/imu_position_fusion" --out "$out"
+"$dir/bin/fire_livwo" run --scenario mine --mode lio --out "$out" "$@"
+echo "main: outputs in $out (trajectory.tum, map.pcd, summary.json)"

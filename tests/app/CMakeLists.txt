@@ -18,3 +18,19 @@ add_test(NAME cli_eval_names_the_bad_line
          COMMAND fire_livwo_cli eval --traj "${data}/eval_gt/control_points.csv" --gt "${data}/eval_gt")
 set_tests_properties(cli_eval_names_the_bad_line PROPERTIES
   PASS_REGULAR_EXPRESSION "control_points.csv:1: 'id,t,s,x,y,z'")
+
+# register: the real LiDAR scan pair (shared/data/real/lidar_scan_pair); the published relative
+# pose has t = (0.4857, 0.1064, -0.0132) m, so the first row must end near 0.486 and the second
+# near 0.106 (the accuracy itself is tested in tests/registration).
+set(pair "${FIRE_LIVWO_SHARED_DIR}/data/real/lidar_scan_pair")
+if(EXISTS "${pair}/251371071.pcd")
+  add_test(NAME cli_register_aligns_the_real_pair
+           COMMAND fire_livwo_cli register "${pair}/251371071.pcd" "${pair}/251370668.pcd")
+  set_tests_properties(cli_register_aligns_the_real_pair PROPERTIES
+    PASS_REGULAR_EXPRESSION
+    "0\\.4(8[5-9]|9[0-4])[0-9]*\n[^\n]*0\\.1(0[2-9]|1[0-1])[0-9]*\n.*status +converged")
+endif()
+add_test(NAME cli_register_names_an_unreadable_file
+         COMMAND fire_livwo_cli register "${data}/no_such.pcd" "${data}/no_such_either.pcd")
+set_tests_properties(cli_register_names_an_unreadable_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "fire_livwo register: error: .*no_such\\.pcd")
