@@ -669,6 +669,64 @@ void add_problem(BagReadReport& r, const std::string& topic, const std::string& 
 
 std::string stamp_text(const ros::Time& t) { return format_double(to_seconds(t)); }
 
+/// Walks a ROS1 serialised message with bounds checks, so that a corrupted array length is
+/// caught before ros::serialization resizes a vector to it (gigabytes, or bad_alloc).
+class Walker {
+ public:
+  Walker(const std::uint8_t* data, std::size_t size) : p_(data), left_(size) {}
+  bool skip(std::size_t n) {
+    if (!ok_ || n > left_) return ok_ = false;
+    p_ += n;
+    left_ -= n;
+    return true;
+  }
+  bool u32(std::uint32_t& v) {
+    if (!ok_ || left_ < 4) return ok_ = false;
+    std::memcpy(&v, p_, 4);
+    return skip(4);
+  }
+  /// A length-prefixed array of `elem` bytes per element (strings: elem 1).
+  bool array(std::size_t elem) {
+    std::uint32_t n = 0;
+    return u32(n) && skip(static_cast<std::size_t>(n) * elem);
+  }
+  bool header() { return skip(12) && array(1); }  // seq, stamp, frame_id
+  [[nodiscard]] bool done() const { return ok_ && left_ == 0; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t left_;
+  bool ok_ = true;
+};
+
+template <typename Msg>
+bool walk(Walker& w);
+template <>
+bool walk<std_msgs::Float64>(Walker& w) {
+  return w.skip(8);
+}
+template <>
+bool walk<sensor_msgs::Imu>(Walker& w) {
+  return w.header() && w.skip(32 + 72 + 24 + 72 + 24 + 72);
+}
+template <>
+bool walk<nav_msgs::Odometry>(Walker& w) {
+  return w.header() && w.array(1) && w.skip(24 + 32 + 288) && w.skip(48 + 288);
+}
+template <>
+bool walk<sensor_msgs::Image>(Walker& w) {
+  return w.header() && w.skip(8) && w.array(1) && w.skip(1 + 4) && w.array(1);
+}
+template <>
+bool walk<sensor_msgs::PointCloud2>(Walker& w) {
+  std::uint32_t fields = 0;
+  if (!(w.header() && w.skip(8) && w.u32(fields))) return false;
+  for (std::uint32_t i = 0; i < fields; ++i) {
+    if (!(w.array(1) && w.skip(4 + 1 + 4))) return false;
+  }
+  return w.skip(1 + 4 + 4) && w.array(1) && w.skip(1);
+}
+
 template <typename Msg>
 boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::string& why) {
   const std::string expected = ros::message_traits::datatype<Msg>();
@@ -681,8 +739,18 @@ boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::strin
     return {};
   }
   try {
-    boost::shared_ptr<Msg> p = mi.instantiate<Msg>();
-    if (!p) why = "cannot be decoded as " + expected;
+    std::vector<std::uint8_t> raw(mi.size());
+    ros::serialization::OStream out(raw.data(), static_cast<std::uint32_t>(raw.size()));
+    mi.write(out);
+    Walker w(raw.data(), raw.size());
+    if (!walk<Msg>(w) || !w.done()) {
+      why = "cannot be decoded as " + expected + ": its " + std::to_string(raw.size()) +
+            " bytes do not match the message layout";
+      return {};
+    }
+    auto p = boost::make_shared<Msg>();
+    ros::serialization::IStream in(raw.data(), static_cast<std::uint32_t>(raw.size()));
+    ros::serialization::deserialize(in, *p);
     return p;
   } catch (const std::exception& e) {
     why = std::string("cannot be decoded: ") + e.what();
