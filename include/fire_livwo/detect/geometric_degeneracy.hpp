@@ -34,19 +34,9 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace fire_livwo {
+#include <fire_livwo/core/detail/require.hpp>
 
-namespace detail {
-/// Throws std::invalid_argument("<owner>.<key> = <value>: <requirement>") unless `ok`.
-template <typename Value>
-inline void detect_require(bool ok, const char* owner, const char* key, const Value& value,
-                           const char* requirement) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << owner << "." << key << " = " << value << ": " << requirement;
-  throw std::invalid_argument(msg.str());
-}
-}  // namespace detail
+namespace fire_livwo {
 
 /// Thresholds of the geometric degeneracy detector.
 struct GeometricDegeneracyConfig {
@@ -60,14 +50,12 @@ struct GeometricDegeneracyConfig {
   /// Throws std::invalid_argument naming the key and the value when a setting is impossible.
   void validate() const {
     constexpr const char* kOwner = "GeometricDegeneracyConfig";
-    detail::detect_require(std::isfinite(s_p_threshold) && s_p_threshold >= 1.0, kOwner,
-                           "s_p_threshold", s_p_threshold,
-                           "must be finite and >= 1 (an eigenvalue ratio)");
-    detail::detect_require(std::isfinite(s_r_threshold) && s_r_threshold >= 1.0, kOwner,
-                           "s_r_threshold", s_r_threshold,
-                           "must be finite and >= 1 (an eigenvalue ratio)");
-    detail::detect_require(std::isfinite(epsilon) && epsilon > 0.0, kOwner, "epsilon", epsilon,
-                           "must be finite and > 0");
+    detail::require(std::isfinite(s_p_threshold) && s_p_threshold >= 1.0, kOwner, "s_p_threshold",
+                    s_p_threshold, "must be finite and >= 1 (an eigenvalue ratio)");
+    detail::require(std::isfinite(s_r_threshold) && s_r_threshold >= 1.0, kOwner, "s_r_threshold",
+                    s_r_threshold, "must be finite and >= 1 (an eigenvalue ratio)");
+    detail::require(std::isfinite(epsilon) && epsilon > 0.0, kOwner, "epsilon", epsilon,
+                    "must be finite and > 0");
   }
 };
 
@@ -172,10 +160,10 @@ class GeometricDegeneracyDetector {
                                                const Eigen::MatrixBase<DerivedW>& w) const {
     static_assert(DerivedJ::ColsAtCompileTime == 6 || DerivedJ::ColsAtCompileTime == Eigen::Dynamic,
                   "J must have 6 columns (δθ, δp)");
-    detail::detect_require(J.cols() == 6, "GeometricDegeneracyDetector", "J.cols()", J.cols(),
-                           "must be 6 (δθ, δp)");
-    detail::detect_require(w.size() == J.rows(), "GeometricDegeneracyDetector", "w.size()",
-                           w.size(), "must equal J.rows()");
+    detail::require(J.cols() == 6, "GeometricDegeneracyDetector", "J.cols()", J.cols(),
+                    "must be 6 (δθ, δp)");
+    detail::require(w.size() == J.rows(), "GeometricDegeneracyDetector", "w.size()", w.size(),
+                    "must equal J.rows()");
     GeometricHessianAccumulator acc;
     for (Eigen::Index i = 0; i < J.rows(); ++i) {
       acc.add_row(J.row(i), static_cast<double>(w(i)));

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include <fire_livwo/map/detail/require.hpp>
+#include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/map/plane_match.hpp>
 
 namespace fire_livwo {

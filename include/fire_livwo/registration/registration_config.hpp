@@ -2,7 +2,7 @@
 /// @file Settings of VoxelMapRegistration, with units in the key names and a validation function.
 /// Defaults were chosen on the real scan pair of the project (docs/registration.md).
 
-#include <fire_livwo/map/detail/require.hpp>
+#include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/map/point_noise.hpp>
 #include <fire_livwo/map/voxel_map_config.hpp>
 
