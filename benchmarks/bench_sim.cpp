@@ -81,7 +81,12 @@ void BM_MineStream(benchmark::State& state) {
   state.counters["msgs_per_s"] =
       benchmark::Counter(static_cast<double>(messages), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MineStream)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)
+BENCHMARK(BM_MineStream)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
     ->UseRealTime();
 
 void BM_Lidar(benchmark::State& state) {
@@ -97,9 +102,9 @@ void BM_Lidar(benchmark::State& state) {
   }
   state.counters["beams_per_s"] =
       benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
-  state.counters["share_of_realtime"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / mine.sc.lidar.rate_hz,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["share_of_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / mine.sc.lidar.rate_hz,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Lidar)->Unit(benchmark::kMillisecond);
 
@@ -112,9 +117,9 @@ void BM_Camera(benchmark::State& state) {
   }
   state.counters["rays_per_s"] =
       benchmark::Counter(static_cast<double>(cam.rays_cast()), benchmark::Counter::kIsRate);
-  state.counters["share_of_realtime"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / mine.sc.camera.rate_hz,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["share_of_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / mine.sc.camera.rate_hz,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Camera)->Unit(benchmark::kMillisecond);
 
@@ -125,9 +130,9 @@ void BM_Radar(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(radar.scan(mine.traj.at(mine.times[i++ % mine.times.size()])));
   }
-  state.counters["share_of_realtime"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / mine.sc.radar.rate_hz,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["share_of_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / mine.sc.radar.rate_hz,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Radar)->Unit(benchmark::kMillisecond);
 
@@ -141,9 +146,9 @@ void BM_Imu(benchmark::State& state) {
     t += dt;
     if (t > mine.traj.duration()) t = 0.0, imu = fl::ImuSimulator(mine.sc);
   }
-  state.counters["share_of_realtime"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / mine.sc.imu.rate_hz,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["share_of_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / mine.sc.imu.rate_hz,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Imu)->Unit(benchmark::kMicrosecond);
 
@@ -157,9 +162,9 @@ void BM_Wheel(benchmark::State& state) {
     t += dt;
     if (t > mine.traj.duration()) t = 0.0;
   }
-  state.counters["share_of_realtime"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / mine.sc.wheel.rate_hz,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["share_of_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / mine.sc.wheel.rate_hz,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Wheel)->Unit(benchmark::kMicrosecond);
 

@@ -50,8 +50,8 @@ std::string scenario_text(const Scenario& sc, const std::optional<std::uint64_t>
   if (!seed) return sc.yaml;
   const std::string line = "seed: " + std::to_string(*seed) + "  # set by fire_livwo sim --seed";
   const std::regex top_level_seed("^seed:[^\\n]*", std::regex::multiline);
-  std::string text = std::regex_replace(sc.yaml, top_level_seed, line,
-                                        std::regex_constants::format_first_only);
+  std::string text =
+      std::regex_replace(sc.yaml, top_level_seed, line, std::regex_constants::format_first_only);
   try {
     if (parse_scenario_yaml(text).seed == *seed) return text;
   } catch (const std::exception&) {
@@ -86,7 +86,8 @@ void run_sim(const SimOptions& o) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) {
-    throw CommandError("--out " + o.out + " cannot be created" + (ec ? ": " + ec.message() : ""), 2);
+    throw CommandError("--out " + o.out + " cannot be created" + (ec ? ": " + ec.message() : ""),
+                       2);
   }
   const auto file = [&](const char* name) { return (dir / name).string(); };
 
@@ -169,9 +170,11 @@ void run_sim(const SimOptions& o) {
 
   std::printf("wrote %s\n", dir.string().c_str());
 #ifdef FIRE_LIVWO_HAVE_ROSBAG_STORAGE
-  std::printf("  sim.bag             %zu IMU, %zu LiDAR (%zu points), %zu radar, %zu camera, %zu wheel; %.1f MB\n",
-              counts[0], counts[1], lidar_points, counts[2], counts[3], counts[4],
-              static_cast<double>(fs::file_size(dir / "sim.bag")) / 1e6);
+  std::printf(
+      "  sim.bag             %zu IMU, %zu LiDAR (%zu points), %zu radar, %zu camera, %zu wheel; "
+      "%.1f MB\n",
+      counts[0], counts[1], lidar_points, counts[2], counts[3], counts[4],
+      static_cast<double>(fs::file_size(dir / "sim.bag")) / 1e6);
 #endif
   std::printf("  ground_truth.tum    %zu poses (%.0f Hz)\n", gt.size(), rate);
   std::printf("  control_points.csv  %zu points\n", cps.size());
@@ -193,7 +196,8 @@ void add(CLI::App& sub) {
   sub.callback([o] { run_sim(*o); });
 }
 
-const CommandRegistrar kRegistrar{"sim", "write a simulated dataset (ROS1 bag + ground truth)", &add};
+const CommandRegistrar kRegistrar{"sim", "write a simulated dataset (ROS1 bag + ground truth)",
+                                  &add};
 
 }  // namespace
 }  // namespace fire_livwo::app

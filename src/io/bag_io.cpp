@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -28,7 +30,7 @@ namespace {
 
 using io_detail::format_double;
 
-constexpr double kReorderWindowS = 1.0;  // header-stamp window for re-sorting recorded bags
+constexpr double kReorderWindowS = 1.0;   // header-stamp window for re-sorting recorded bags
 constexpr std::size_t kMaxProblems = 20;  // problems kept in the report
 
 // ---- time -------------------------------------------------------------------------------------
@@ -52,7 +54,8 @@ ros::Time to_ros_time(double t, const char* what) {
 /// The double nearest to a ROS time (one correctly rounded division, so that a stamp that is
 /// an integer number of nanoseconds reads back exactly).
 double to_seconds(const ros::Time& t) {
-  const long long ns = static_cast<long long>(t.sec) * 1000000000LL + static_cast<long long>(t.nsec);
+  const long long ns =
+      static_cast<long long>(t.sec) * 1000000000LL + static_cast<long long>(t.nsec);
   return static_cast<double>(ns) / 1e9;
 }
 
@@ -121,15 +124,24 @@ struct FieldReader {
   [[nodiscard]] double as_double(const std::uint8_t* point, bool swap) const {
     const std::uint8_t* p = point + offset;
     switch (datatype) {
-      case PointField::INT8: return load<std::int8_t>(p, swap);
-      case PointField::UINT8: return load<std::uint8_t>(p, swap);
-      case PointField::INT16: return load<std::int16_t>(p, swap);
-      case PointField::UINT16: return load<std::uint16_t>(p, swap);
-      case PointField::INT32: return load<std::int32_t>(p, swap);
-      case PointField::UINT32: return load<std::uint32_t>(p, swap);
-      case PointField::FLOAT32: return static_cast<double>(load<float>(p, swap));
-      case PointField::FLOAT64: return load<double>(p, swap);
-      default: return 0.0;
+      case PointField::INT8:
+        return load<std::int8_t>(p, swap);
+      case PointField::UINT8:
+        return load<std::uint8_t>(p, swap);
+      case PointField::INT16:
+        return load<std::int16_t>(p, swap);
+      case PointField::UINT16:
+        return load<std::uint16_t>(p, swap);
+      case PointField::INT32:
+        return load<std::int32_t>(p, swap);
+      case PointField::UINT32:
+        return load<std::uint32_t>(p, swap);
+      case PointField::FLOAT32:
+        return static_cast<double>(load<float>(p, swap));
+      case PointField::FLOAT64:
+        return load<double>(p, swap);
+      default:
+        return 0.0;
     }
   }
   /// float32 fields are copied bit for bit (NaN payloads included); others are converted.
@@ -151,8 +163,8 @@ std::string check_cloud(const sensor_msgs::PointCloud2& c) {
   const std::uint64_t expected = static_cast<std::uint64_t>(c.row_step) * c.height;
   if (c.data.size() != expected) {
     why << "data holds " << c.data.size() << " bytes, but row_step " << c.row_step << " × height "
-        << c.height << " = " << expected << " (width " << c.width << ", point_step "
-        << c.point_step << ")";
+        << c.height << " = " << expected << " (width " << c.width << ", point_step " << c.point_step
+        << ")";
     return why.str();
   }
   for (const auto& f : c.fields) {
@@ -162,7 +174,8 @@ std::string check_cloud(const sensor_msgs::PointCloud2& c) {
       return why.str();
     }
     const std::uint64_t end =
-        static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(size) * std::max<std::uint32_t>(1, f.count);
+        static_cast<std::uint64_t>(f.offset) +
+        static_cast<std::uint64_t>(size) * std::max<std::uint32_t>(1, f.count);
     if (n > 0 && end > c.point_step) {
       why << "field '" << f.name << "' (offset " << f.offset << ", " << size
           << " bytes) does not fit in point_step " << c.point_step;
@@ -172,7 +185,8 @@ std::string check_cloud(const sensor_msgs::PointCloud2& c) {
   return "";
 }
 
-FieldReader find_field(const sensor_msgs::PointCloud2& c, std::initializer_list<const char*> names) {
+FieldReader find_field(const sensor_msgs::PointCloud2& c,
+                       std::initializer_list<const char*> names) {
   for (const char* name : names) {
     for (const auto& f : c.fields) {
       if (f.name == name) return FieldReader{static_cast<int>(f.offset), f.datatype};
@@ -186,7 +200,8 @@ template <typename Fn>
 void for_each_point(const sensor_msgs::PointCloud2& c, Fn fn) {
   for (std::uint32_t r = 0; r < c.height; ++r) {
     const std::uint8_t* row = c.data.data() + static_cast<std::size_t>(r) * c.row_step;
-    for (std::uint32_t i = 0; i < c.width; ++i) fn(row + static_cast<std::size_t>(i) * c.point_step);
+    for (std::uint32_t i = 0; i < c.width; ++i)
+      fn(row + static_cast<std::size_t>(i) * c.point_step);
   }
 }
 
@@ -198,21 +213,30 @@ void put_u16(std::uint8_t* p, std::uint16_t v) { std::memcpy(p, &v, 2); }
 constexpr std::uint32_t kLidarStep = 22;  // x y z intensity (f32) ring (u16) time (f32)
 constexpr std::uint32_t kRadarStep = 20;  // x y z doppler power (f32)
 
-sensor_msgs::PointCloud2 lidar_message(const LidarScan& scan) {
+// An unordered (height 1), little-endian cloud of `count` points of `step` bytes, data sized.
+sensor_msgs::PointCloud2 cloud_message(double t, const char* sensor, const char* frame_id,
+                                       std::vector<PointField> fields, std::uint32_t step,
+                                       std::size_t count) {
   sensor_msgs::PointCloud2 msg;
-  msg.header.stamp = to_ros_time(scan.t, "LiDAR");
-  msg.header.frame_id = "lidar";
+  msg.header.stamp = to_ros_time(t, sensor);
+  msg.header.frame_id = frame_id;
   msg.height = 1;
-  msg.width = static_cast<std::uint32_t>(scan.points.size());
-  msg.fields = {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
-                make_field("z", 8, PointField::FLOAT32),
-                make_field("intensity", 12, PointField::FLOAT32),
-                make_field("ring", 16, PointField::UINT16),
-                make_field("time", 18, PointField::FLOAT32)};
+  msg.width = static_cast<std::uint32_t>(count);
+  msg.fields = std::move(fields);
   msg.is_bigendian = false;
-  msg.point_step = kLidarStep;
-  msg.row_step = kLidarStep * msg.width;
+  msg.point_step = step;
+  msg.row_step = step * msg.width;
   msg.data.resize(static_cast<std::size_t>(msg.row_step));
+  return msg;
+}
+
+sensor_msgs::PointCloud2 lidar_message(const LidarScan& scan) {
+  sensor_msgs::PointCloud2 msg = cloud_message(
+      scan.t, "LiDAR", "lidar",
+      {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
+       make_field("z", 8, PointField::FLOAT32), make_field("intensity", 12, PointField::FLOAT32),
+       make_field("ring", 16, PointField::UINT16), make_field("time", 18, PointField::FLOAT32)},
+      kLidarStep, scan.points.size());
   bool dense = true;
   std::uint8_t* p = msg.data.data();
   for (const LidarPoint& q : scan.points) {
@@ -230,19 +254,12 @@ sensor_msgs::PointCloud2 lidar_message(const LidarScan& scan) {
 }
 
 sensor_msgs::PointCloud2 radar_message(const RadarScan& scan) {
-  sensor_msgs::PointCloud2 msg;
-  msg.header.stamp = to_ros_time(scan.t, "radar");
-  msg.header.frame_id = "radar";
-  msg.height = 1;
-  msg.width = static_cast<std::uint32_t>(scan.points.size());
-  msg.fields = {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
-                make_field("z", 8, PointField::FLOAT32),
-                make_field("doppler", 12, PointField::FLOAT32),
-                make_field("power", 16, PointField::FLOAT32)};
-  msg.is_bigendian = false;
-  msg.point_step = kRadarStep;
-  msg.row_step = kRadarStep * msg.width;
-  msg.data.resize(static_cast<std::size_t>(msg.row_step));
+  sensor_msgs::PointCloud2 msg = cloud_message(
+      scan.t, "radar", "radar",
+      {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
+       make_field("z", 8, PointField::FLOAT32), make_field("doppler", 12, PointField::FLOAT32),
+       make_field("power", 16, PointField::FLOAT32)},
+      kRadarStep, scan.points.size());
   bool dense = true;
   std::uint8_t* p = msg.data.data();
   for (const RadarPoint& q : scan.points) {
@@ -275,9 +292,12 @@ sensor_msgs::Imu imu_message(const ImuSample& s) {
 
 const char* encoding_of(PixelFormat f) {
   switch (f) {
-    case PixelFormat::kRgb8: return "rgb8";
-    case PixelFormat::kBgr8: return "bgr8";
-    default: return "mono8";
+    case PixelFormat::kRgb8:
+      return "rgb8";
+    case PixelFormat::kBgr8:
+      return "bgr8";
+    default:
+      return "mono8";
   }
 }
 
@@ -361,7 +381,9 @@ struct Record {
     std::memcpy(&v, fields.at(k).data(), sizeof(T));
     return v;
   }
-  [[nodiscard]] int op() const { return has("op", 1) ? static_cast<unsigned char>(fields.at("op")[0]) : -1; }
+  [[nodiscard]] int op() const {
+    return has("op", 1) ? static_cast<unsigned char>(fields.at("op")[0]) : -1;
+  }
 };
 
 /// Parses a ROS header block (4-byte length + "name=value", repeated).
@@ -386,7 +408,8 @@ std::string read_record(CheckedFile& f, std::uint64_t pos, std::uint64_t limit, 
                         bool want_fields = true) {
   std::uint32_t header_len = 0;
   if (limit > f.size()) limit = f.size();
-  if (pos > limit || limit - pos < 8 || !f.read(pos, &header_len, 4)) return "record beyond the end";
+  if (pos > limit || limit - pos < 8 || !f.read(pos, &header_len, 4))
+    return "record beyond the end";
   if (header_len > limit - pos - 8) return "record header length beyond the end";
   std::string header(header_len, '\0');
   if (!f.read(pos + 4, header.data(), header_len)) return "record header unreadable";
@@ -444,7 +467,8 @@ DamagedMessages check_bag_structure(const std::string& path) {
   const auto conn_count = head.get<std::uint32_t>("conn_count");
   const auto chunk_count = head.get<std::uint32_t>("chunk_count");
   if (index_pos == 0 || index_pos >= f.size()) {
-    throw fail("the index is missing (truncated or unfinished bag; `rosbag reindex` may repair it)");
+    throw fail(
+        "the index is missing (truncated or unfinished bag; `rosbag reindex` may repair it)");
   }
   std::map<std::uint32_t, std::string> topics;
   std::uint64_t pos = index_pos;
@@ -452,7 +476,8 @@ DamagedMessages check_bag_structure(const std::string& path) {
     Record c;
     why = read_record(f, pos, f.size(), c);
     if (!why.empty() || c.op() != 0x07 || !c.has("conn", 4) || !c.fields.count("topic")) {
-      throw fail("damaged connection record " + std::to_string(i) + (why.empty() ? "" : ": " + why));
+      throw fail("damaged connection record " + std::to_string(i) +
+                 (why.empty() ? "" : ": " + why));
     }
     std::string conn_header(c.data_len, '\0');  // the connection header: fields too
     if (!f.read(c.data_pos, conn_header.data(), c.data_len) ||
@@ -473,14 +498,16 @@ DamagedMessages check_bag_structure(const std::string& path) {
     if (!why.empty() || ci.op() != 0x06 || !ci.has("chunk_pos", 8) || !ci.has("count", 4) ||
         !ci.has("ver", 4) || ci.get<std::uint32_t>("ver") != 1 ||
         ci.data_len != 8ull * ci.get<std::uint32_t>("count")) {
-      throw fail("damaged chunk info record " + std::to_string(i) + (why.empty() ? "" : ": " + why));
+      throw fail("damaged chunk info record " + std::to_string(i) +
+                 (why.empty() ? "" : ": " + why));
     }
     chunks.push_back({ci.get<std::uint64_t>("chunk_pos"), ci.get<std::uint32_t>("count")});
     pos = ci.end;
   }
   DamagedMessages damaged;
   for (std::size_t k = 0; k < chunks.size(); ++k) {
-    const std::string where = "chunk " + std::to_string(k) + " at byte " + std::to_string(chunks[k].pos);
+    const std::string where =
+        "chunk " + std::to_string(k) + " at byte " + std::to_string(chunks[k].pos);
     Record chunk;
     why = read_record(f, chunks[k].pos, index_pos, chunk);
     if (!why.empty() || chunk.op() != 0x05 || !chunk.has("size", 4) ||
@@ -943,11 +970,16 @@ bool BagReader::next(Measurement& m) {
       const rosbag::MessageInstance& mi = *s.it;
       const std::string topic = mi.getTopic();
       int kind = -1;
-      if (topic == s.topics.imu) kind = 0;
-      else if (topic == s.topics.lidar) kind = 1;
-      else if (topic == s.topics.radar) kind = 2;
-      else if (topic == s.topics.camera) kind = 3;
-      else if (topic == s.topics.wheel) kind = 4;
+      if (topic == s.topics.imu)
+        kind = 0;
+      else if (topic == s.topics.lidar)
+        kind = 1;
+      else if (topic == s.topics.radar)
+        kind = 2;
+      else if (topic == s.topics.camera)
+        kind = 3;
+      else if (topic == s.topics.wheel)
+        kind = 4;
       if (kind < 0) {
         if (topic != s.exposure) ++r.skipped_unknown_topic;
         ++s.it;

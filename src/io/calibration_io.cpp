@@ -95,7 +95,8 @@ class Map {
   }
   Eigen::Vector3d vec3(const std::string& key) {
     const YAML::Node n = get(key);
-    if (!n.IsSequence() || n.size() != 3) fail(key_path(key), node_text(n), "must be a list of 3 numbers");
+    if (!n.IsSequence() || n.size() != 3)
+      fail(key_path(key), node_text(n), "must be a list of 3 numbers");
     Eigen::Vector3d v;
     for (int i = 0; i < 3; ++i) v[i] = scalar_of(n[static_cast<std::size_t>(i)], key_path(key));
     return v;

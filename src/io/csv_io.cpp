@@ -33,7 +33,8 @@ void read_csv(const std::string& path, const char* what, const std::string& head
         got += std::string(trim(fields[i]));
       }
       if (got != header) {
-        throw std::runtime_error(line_error(path, line_no, line, "expected the header '" + header + "'"));
+        throw std::runtime_error(
+            line_error(path, line_no, line, "expected the header '" + header + "'"));
       }
       have_header = true;
       continue;
@@ -48,7 +49,8 @@ void read_csv(const std::string& path, const char* what, const std::string& head
   }
   if (in.bad()) throw std::runtime_error(std::string("reading ") + what + " '" + path + "' failed");
   if (!have_header) {
-    throw std::runtime_error(std::string(what) + " '" + path + "': no header line '" + header + "'");
+    throw std::runtime_error(std::string(what) + " '" + path + "': no header line '" + header +
+                             "'");
   }
 }
 
@@ -83,7 +85,8 @@ void check_time_order(double t, double prev_t, bool have_prev, const std::string
   if (have_prev && t < prev_t) {
     throw std::runtime_error(line_error(path, line_no, line,
                                         "time " + format_double(t) + " is before the previous " +
-                                            format_double(prev_t) + " (rows must be in time order)"));
+                                            format_double(prev_t) +
+                                            " (rows must be in time order)"));
   }
 }
 
@@ -92,29 +95,28 @@ void check_time_order(double t, double prev_t, bool have_prev, const std::string
 std::vector<ControlPointRef> read_control_points(const std::string& path, std::vector<double>* s) {
   std::vector<ControlPointRef> out;
   if (s) s->clear();
-  read_csv(path, "control points file", kControlPointsCsvHeader, 6,
-           [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
-             ControlPointRef c;
-             c.id = int_field(f, 0, "id", path, line_no, line);
-             c.t = number_field(f, 1, "t", true, path, line_no, line);
-             const double sv = number_field(f, 2, "s", false, path, line_no, line);
-             c.p_G.x() = number_field(f, 3, "x", true, path, line_no, line);
-             c.p_G.y() = number_field(f, 4, "y", true, path, line_no, line);
-             c.p_G.z() = number_field(f, 5, "z", true, path, line_no, line);
-             check_time_order(c.t, out.empty() ? 0.0 : out.back().t, !out.empty(), path, line_no,
-                              line);
-             out.push_back(c);
-             if (s) s->push_back(sv);
-           });
+  read_csv(
+      path, "control points file", kControlPointsCsvHeader, 6,
+      [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
+        ControlPointRef c;
+        c.id = int_field(f, 0, "id", path, line_no, line);
+        c.t = number_field(f, 1, "t", true, path, line_no, line);
+        const double sv = number_field(f, 2, "s", false, path, line_no, line);
+        c.p_G.x() = number_field(f, 3, "x", true, path, line_no, line);
+        c.p_G.y() = number_field(f, 4, "y", true, path, line_no, line);
+        c.p_G.z() = number_field(f, 5, "z", true, path, line_no, line);
+        check_time_order(c.t, out.empty() ? 0.0 : out.back().t, !out.empty(), path, line_no, line);
+        out.push_back(c);
+        if (s) s->push_back(sv);
+      });
   return out;
 }
 
 void write_control_points(const std::string& path, const std::vector<ControlPointRef>& points,
                           const std::vector<double>& s) {
   if (!s.empty() && s.size() != points.size()) {
-    throw std::invalid_argument("write_control_points '" + path + "': " +
-                                std::to_string(s.size()) + " path positions for " +
-                                std::to_string(points.size()) + " points");
+    throw std::invalid_argument("write_control_points '" + path + "': " + std::to_string(s.size()) +
+                                " path positions for " + std::to_string(points.size()) + " points");
   }
   std::ofstream out = open_out(path, "control points file");
   out << kControlPointsCsvHeader << '\n';
@@ -142,23 +144,23 @@ void write_conditions(const std::string& path, const std::vector<ConditionSample
 
 std::vector<ConditionSample> read_conditions(const std::string& path) {
   std::vector<ConditionSample> out;
-  read_csv(path, "conditions file", kConditionsCsvHeader, 9,
-           [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
-             ConditionSample c;
-             c.t = number_field(f, 0, "t", true, path, line_no, line);
-             c.s = number_field(f, 1, "s", true, path, line_no, line);
-             c.section = int_field(f, 2, "section", path, line_no, line);
-             c.beta_per_m = number_field(f, 3, "beta_per_m", true, path, line_no, line);
-             c.camera_mean_transmittance =
-                 number_field(f, 4, "camera_mean_transmittance", true, path, line_no, line);
-             c.clutter_10m = int_field(f, 5, "clutter_10m", path, line_no, line);
-             c.lidar_wall_returns = int_field(f, 6, "lidar_wall_returns", path, line_no, line);
-             c.lidar_smoke_returns = int_field(f, 7, "lidar_smoke_returns", path, line_no, line);
-             c.wheel_slip = number_field(f, 8, "wheel_slip", true, path, line_no, line);
-             check_time_order(c.t, out.empty() ? 0.0 : out.back().t, !out.empty(), path, line_no,
-                              line);
-             out.push_back(c);
-           });
+  read_csv(
+      path, "conditions file", kConditionsCsvHeader, 9,
+      [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
+        ConditionSample c;
+        c.t = number_field(f, 0, "t", true, path, line_no, line);
+        c.s = number_field(f, 1, "s", true, path, line_no, line);
+        c.section = int_field(f, 2, "section", path, line_no, line);
+        c.beta_per_m = number_field(f, 3, "beta_per_m", true, path, line_no, line);
+        c.camera_mean_transmittance =
+            number_field(f, 4, "camera_mean_transmittance", true, path, line_no, line);
+        c.clutter_10m = int_field(f, 5, "clutter_10m", path, line_no, line);
+        c.lidar_wall_returns = int_field(f, 6, "lidar_wall_returns", path, line_no, line);
+        c.lidar_smoke_returns = int_field(f, 7, "lidar_smoke_returns", path, line_no, line);
+        c.wheel_slip = number_field(f, 8, "wheel_slip", true, path, line_no, line);
+        check_time_order(c.t, out.empty() ? 0.0 : out.back().t, !out.empty(), path, line_no, line);
+        out.push_back(c);
+      });
   return out;
 }
 

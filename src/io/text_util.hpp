@@ -72,14 +72,16 @@ inline std::string line_error(const std::string& path, std::size_t line_no, std:
 /// Opens a file for reading. @throws std::runtime_error naming the path.
 inline std::ifstream open_in(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(std::string(what) + " '" + path + "' cannot be opened for reading");
+  if (!in)
+    throw std::runtime_error(std::string(what) + " '" + path + "' cannot be opened for reading");
   return in;
 }
 
 /// Opens a file for writing (truncating). @throws std::runtime_error naming the path.
 inline std::ofstream open_out(const std::string& path, const char* what) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(std::string(what) + " '" + path + "' cannot be opened for writing");
+  if (!out)
+    throw std::runtime_error(std::string(what) + " '" + path + "' cannot be opened for writing");
   return out;
 }
 

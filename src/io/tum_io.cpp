@@ -43,10 +43,10 @@ StampedTrajectory read_tum(const std::string& path) {
     }
     if (std::abs(n - 1.0) > 1e-12) pose.q_G_I.normalize();
     if (!out.empty() && !(pose.t > out.back().t)) {
-      throw std::runtime_error(line_error(
-          path, line_no, line,
-          "stamp " + format_double(pose.t) + " is not after the previous stamp " +
-              format_double(out.back().t) + " (stamps must increase)"));
+      throw std::runtime_error(
+          line_error(path, line_no, line,
+                     "stamp " + format_double(pose.t) + " is not after the previous stamp " +
+                         format_double(out.back().t) + " (stamps must increase)"));
     }
     out.push_back(pose);
   }

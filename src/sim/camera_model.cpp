@@ -65,8 +65,7 @@ Image CameraSimulator::render(const TrajectoryState& x, CameraTruth* truth) {
   const double A = std::min(1.0, smoke_.airlight(s0) * exposure_gain);
   double t_sum = 0.0;
   for (std::size_t k = 0; k < order_.size(); ++k) dirs_[k] = R_G_C * rays_C_[order_[k]];
-  world_.intersect_many(origin, dirs_.data(), dirs_.size(), kMaxDepth, hits_.data(),
-                        found_.data());
+  world_.intersect_many(origin, dirs_.data(), dirs_.size(), kMaxDepth, hits_.data(), found_.data());
   for (std::size_t k = 0; k < order_.size(); ++k) {
     const std::size_t i = order_[k];
     const Eigen::Vector3d& dir = dirs_[k];

@@ -410,7 +410,8 @@ TEST(Bag, UnopenableTruncatedOrGarbageBagThrowsNamingThePath) {
   const std::string bytes = test::read_bytes(full);
   for (const double frac : {0.0, 0.01, 0.3, 0.5, 0.9, 0.999}) {
     const std::string cut = dir.file("cut.bag");
-    test::write_text(cut, bytes.substr(0, static_cast<std::size_t>(frac * static_cast<double>(bytes.size()))));
+    test::write_text(
+        cut, bytes.substr(0, static_cast<std::size_t>(frac * static_cast<double>(bytes.size()))));
     const std::string e3 = test::error_of<std::runtime_error>([&] { BagReader r(cut); });
     EXPECT_NE(e3.find(cut), std::string::npos) << frac << ": " << e3;
   }
@@ -466,8 +467,8 @@ TEST(Bag, WriterRejectsNegativeStampsAndWritesAfterClose) {
 }
 
 TEST(Bag, RealRadarImuRecordingFromAnotherProject) {
-  const std::string path =
-      std::string(FIRE_LIVWO_SHARED_DIR) + "/data/real/ti_mmwave_radar_imu/demo_ti_mmwave_rospkg_format.bag";
+  const std::string path = std::string(FIRE_LIVWO_SHARED_DIR) +
+                           "/data/real/ti_mmwave_radar_imu/demo_ti_mmwave_rospkg_format.bag";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
   BagTopics topics;
   topics.imu = "/sensor_platform/imu";

@@ -27,7 +27,8 @@ StampedTrajectory awkward_trajectory() {
     StampedPose p;
     p.t = 1700000000.0 + i * 0.005 + 1e-7 / 3.0;
     p.p_G_I = Eigen::Vector3d(std::sqrt(2.0) * i, -M_PI / (i + 1), 1e-9 * i + 1.0 / 3.0);
-    p.q_G_I = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i + 0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+    p.q_G_I =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i + 0.3, Eigen::Vector3d(1, 2, 3).normalized()));
     traj.push_back(p);
   }
   return traj;
@@ -204,7 +205,8 @@ Calibration awkward_calibration() {
   c.camera.p2 = -2e-4;
   c.T_I_L.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.T_I_L.translation() = Eigen::Vector3d(0.05, 1.0 / 3.0, 0.08);
-  c.T_I_R.linear() = Eigen::AngleAxisd(-0.2, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  c.T_I_R.linear() =
+      Eigen::AngleAxisd(-0.2, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   c.T_I_R.translation() = Eigen::Vector3d(0.15, 0, -0.05);
   Eigen::Matrix3d R_body_optical;
   R_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
@@ -318,8 +320,9 @@ TEST(CalibrationYaml, UnreadableOrInvalidFileNamesThePath) {
   EXPECT_NE(error_of<std::runtime_error>([&] { load_calibration(missing); }).find(missing),
             std::string::npos);
   write_text(dir.file("broken.yaml"), "imu: [1, 2\n");
-  EXPECT_NE(error_of<std::runtime_error>([&] { load_calibration(dir.file("broken.yaml")); })
-                .find("broken.yaml"),
+  EXPECT_NE(error_of<std::runtime_error>([&] {
+              load_calibration(dir.file("broken.yaml"));
+            }).find("broken.yaml"),
             std::string::npos);
 }
 

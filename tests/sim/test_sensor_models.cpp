@@ -137,7 +137,8 @@ TEST(World, PacketRaysHitWhatSingleRaysHit) {
   std::vector<Eigen::Vector3d> dirs;
   Random rng(5);
   for (int i = 0; i < 1000; ++i) {  // 37 ragged packets of mixed coherence
-    dirs.push_back(x.R_G_I * Eigen::Vector3d(1.0, rng.uniform(-1, 1), rng.uniform(-0.8, 0.8)).normalized());
+    dirs.push_back(x.R_G_I *
+                   Eigen::Vector3d(1.0, rng.uniform(-1, 1), rng.uniform(-0.8, 0.8)).normalized());
   }
   dirs.push_back(Eigen::Vector3d(0, 0, -1));  // straight down onto the floor
   std::vector<RayHit> hits(dirs.size());

@@ -22,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string run(const std::string& args, int& status) {
-  const fs::path log = fs::temp_directory_path() / ("fire_livwo_sim_cmd_" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::temp_directory_path() / ("fire_livwo_sim_cmd_" + std::to_string(::getpid()) + ".log");
   const std::string cmd = std::string(FIRE_LIVWO_CLI) + " " + args + " > " + log.string() + " 2>&1";
   status = std::system(cmd.c_str());
   std::ifstream in(log);
@@ -33,10 +34,12 @@ std::string run(const std::string& args, int& status) {
 }
 
 TEST(SimCommand, WritesAConsistentDataset) {
-  const fs::path dir = fs::temp_directory_path() / ("fire_livwo_sim_cmd_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fire_livwo_sim_cmd_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   int status = 0;
-  const std::string out = run("sim --scenario room --seed 99 --duration 3 --out " + dir.string(), status);
+  const std::string out =
+      run("sim --scenario room --seed 99 --duration 3 --out " + dir.string(), status);
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("100%"), std::string::npos) << out;  // progress on stderr
   for (const char* f : {"sim.bag", "ground_truth.tum", "control_points.csv", "conditions.csv",
@@ -79,7 +82,8 @@ TEST(SimCommand, WritesAConsistentDataset) {
 }
 
 TEST(SimCommand, BadScenarioIsAUsageErrorNamingTheKey) {
-  const fs::path dir = fs::temp_directory_path() / ("fire_livwo_sim_bad_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fire_livwo_sim_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   {
     std::ofstream f(dir / "bad.yaml");
@@ -87,8 +91,8 @@ TEST(SimCommand, BadScenarioIsAUsageErrorNamingTheKey) {
          "sections: [{length_m: 10, texture: rich}]\ntrajectory: {speed: 0.3}\n";
   }
   int status = 0;
-  const std::string out =
-      run("sim --scenario " + (dir / "bad.yaml").string() + " --out " + (dir / "o").string(), status);
+  const std::string out = run(
+      "sim --scenario " + (dir / "bad.yaml").string() + " --out " + (dir / "o").string(), status);
   EXPECT_NE(status, 0);
   EXPECT_NE(out.find("trajectory.speed"), std::string::npos) << out;
   EXPECT_NE(out.find("speed_mps"), std::string::npos) << out;

@@ -25,7 +25,7 @@
 #include <fire_livwo/fusion/lio_config.hpp>
 #include <fire_livwo/fusion/lio_frame.hpp>
 #include <fire_livwo/fusion/lio_result.hpp>
-#include <fire_livwo/fusion/voxel_downsample.hpp>
+#include <fire_livwo/map/voxel_downsample.hpp>
 #include <fire_livwo/map/voxel_map.hpp>
 
 #include <Eigen/Core>

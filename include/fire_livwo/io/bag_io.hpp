@@ -4,11 +4,15 @@
 ///
 /// | measurement | message | layout |
 /// | --- | --- | --- |
-/// | ImuSample  | sensor_msgs/Imu | angular_velocity, linear_acceleration (orientation unknown: covariance[0] = −1) |
-/// | LidarScan  | sensor_msgs/PointCloud2 | Velodyne layout: float32 x, y, z, intensity, uint16 ring, float32 time (s since header.stamp = scan start); point_step 22 |
-/// | RadarScan  | sensor_msgs/PointCloud2 | float32 x, y, z, doppler (range rate, positive receding), power; point_step 20 |
-/// | Image      | sensor_msgs/Image | mono8 (rgb8, bgr8 also read); header.stamp = mid-exposure; the exposure time goes to the sibling topic `<camera namespace>/exposure` (std_msgs/Float64, same bag time) |
-/// | WheelTwist | nav_msgs/Odometry | twist.twist.linear = v_W, twist.twist.angular.z = yaw rate; twist.covariance[35] < 0 marks "no yaw rate" |
+/// | ImuSample  | sensor_msgs/Imu | angular_velocity, linear_acceleration (orientation unknown:
+/// covariance[0] = −1) | | LidarScan  | sensor_msgs/PointCloud2 | Velodyne layout: float32 x, y, z,
+/// intensity, uint16 ring, float32 time (s since header.stamp = scan start); point_step 22 | |
+/// RadarScan  | sensor_msgs/PointCloud2 | float32 x, y, z, doppler (range rate, positive receding),
+/// power; point_step 20 | | Image      | sensor_msgs/Image | mono8 (rgb8, bgr8 also read);
+/// header.stamp = mid-exposure; the exposure time goes to the sibling topic `<camera
+/// namespace>/exposure` (std_msgs/Float64, same bag time) | | WheelTwist | nav_msgs/Odometry |
+/// twist.twist.linear = v_W, twist.twist.angular.z = yaw rate; twist.covariance[35] < 0 marks "no
+/// yaw rate" |
 ///
 /// The reader accepts other PointCloud2 layouts by field name (any order, point_step with
 /// padding, float32/float64/int/uint fields): a LiDAR cloud without `ring` gets ring 0, without
@@ -32,11 +36,11 @@ namespace fire_livwo {
 
 /// Topic names of the five sensors.
 struct BagTopics {
-  std::string imu = "/imu/data";               ///< sensor_msgs/Imu
-  std::string lidar = "/lidar/points";         ///< sensor_msgs/PointCloud2 (Velodyne layout)
-  std::string radar = "/radar/points";         ///< sensor_msgs/PointCloud2 (x y z doppler power)
-  std::string camera = "/camera/image_raw";    ///< sensor_msgs/Image (mono8)
-  std::string wheel = "/wheel/odom";           ///< nav_msgs/Odometry
+  std::string imu = "/imu/data";             ///< sensor_msgs/Imu
+  std::string lidar = "/lidar/points";       ///< sensor_msgs/PointCloud2 (Velodyne layout)
+  std::string radar = "/radar/points";       ///< sensor_msgs/PointCloud2 (x y z doppler power)
+  std::string camera = "/camera/image_raw";  ///< sensor_msgs/Image (mono8)
+  std::string wheel = "/wheel/odom";         ///< nav_msgs/Odometry
 };
 
 /// Writes measurements into a new bag (an existing file is replaced). Messages go in the order
@@ -67,7 +71,7 @@ struct BagReadReport {
   std::size_t skipped_malformed = 0;      ///< messages that failed to decode or validate
   std::size_t skipped_backwards = 0;      ///< stamped before the previous one of their topic, or
                                           ///< more than 1 s behind what was already returned
-  std::vector<std::string> problems;      ///< the first few problems, each naming topic, stamp, reason
+  std::vector<std::string> problems;  ///< the first few problems, each naming topic, stamp, reason
 };
 
 /// Reads the five sensors' topics of a bag in header-stamp order (ties: IMU, LiDAR, radar,

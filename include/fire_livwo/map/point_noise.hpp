@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/core/detail/require.hpp>
+#include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/map/map_point.hpp>
 
 namespace fire_livwo {

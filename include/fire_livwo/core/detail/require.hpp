@@ -1,5 +1,6 @@
 #pragma once
-/// @file Configuration checks shared by every module that throw std::invalid_argument naming the key and its value.
+/// @file Configuration checks shared by every module that throw std::invalid_argument naming the
+/// key and its value.
 
 #include <sstream>
 #include <stdexcept>

@@ -1,8 +1,9 @@
 #pragma once
-/// @file Voxel-grid downsampling with a reusable open-addressing hash grid: one point per cell,
-/// the one closest to the cell centre (a real measurement, so its noise model still holds; a
-/// centroid of points from two surfaces would lie on neither). Deterministic: cells come out in
-/// the order of their first point. No allocation once the buffers have grown.
+/// @file Voxel-grid downsampling (LIO scans, registration clouds) with a reusable open-addressing
+/// hash grid: one point per cell, the one closest to the cell centre (a real measurement, so its
+/// noise model still holds; a centroid of points from two surfaces would lie on neither).
+/// Deterministic: cells come out in the order of their first point. No allocation once the buffers
+/// have grown.
 
 #include <Eigen/Core>
 
