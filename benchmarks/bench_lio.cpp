@@ -63,12 +63,14 @@ void BM_LioFrame(benchmark::State& state) {
   LioConfig config;
   config.imu_noise = cal.imu;
   config.initializer.gravity_m_s2 = cal.gravity_mps2;
-  config.max_update_points = static_cast<int>(state.range(0));
+  config.lidar.max_update_points = static_cast<int>(state.range(0));
+  // Second argument: 1 = degeneracy-aware update (default), 0 = the plain update (baseline).
+  config.lidar.degeneracy.enabled = state.range(1) != 0;
   LioOdometry lio(config, Pose{cal.T_I_L.linear(), cal.T_I_L.translation()});
   lio.set_initial_pose(rec.start);
   std::size_t i = 0;
   for (; i < kWarmup && i < rec.frames.size(); ++i) lio.process(rec.frames[i]);
-  std::vector<double> total, prop, undist, ds, upd, map, matched, points;
+  std::vector<double> total, prop, prep, det, upd, map, matched, points;
   int not_ok = 0;
   for (auto _ : state) {
     if (i >= rec.frames.size()) {
@@ -80,8 +82,8 @@ void BM_LioFrame(benchmark::State& state) {
     not_ok += r.status != LioStatus::kOk;
     total.push_back(r.timing.total_ms);
     prop.push_back(r.timing.propagate_ms);
-    undist.push_back(r.timing.undistort_ms);
-    ds.push_back(r.timing.downsample_ms);
+    prep.push_back(r.timing.prepare_ms);
+    det.push_back(r.timing.detect_ms);
     upd.push_back(r.timing.update_ms);
     map.push_back(r.timing.map_ms);
     matched.push_back(r.counts.matched);
@@ -90,8 +92,8 @@ void BM_LioFrame(benchmark::State& state) {
   state.counters["median_ms"] = median(total);
   state.counters["p99_ms"] = p99(total);
   state.counters["propagate_ms"] = median(prop);
-  state.counters["undistort_ms"] = median(undist);
-  state.counters["downsample_ms"] = median(ds);
+  state.counters["prepare_ms"] = median(prep);
+  state.counters["detect_ms"] = median(det);
   state.counters["update_ms"] = median(upd);
   state.counters["map_ms"] = median(map);
   state.counters["points_in"] = median(points);
@@ -99,9 +101,11 @@ void BM_LioFrame(benchmark::State& state) {
   state.counters["frames_not_ok"] = not_ok;
 }
 BENCHMARK(BM_LioFrame)
-    ->Arg(900)
-    ->Arg(1800)
-    ->Arg(3600)
+    ->ArgNames({"points", "aware"})
+    ->Args({900, 1})
+    ->Args({1800, 0})
+    ->Args({1800, 1})
+    ->Args({3600, 1})
     ->Iterations(static_cast<benchmark::IterationCount>(kMeasured))
     ->Unit(benchmark::kMillisecond);
 

@@ -6,7 +6,8 @@ if(NOT CLI11_FOUND)
   return()
 endif()
 file(GLOB FIRE_LIVWO_APP_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
-add_executable(fire_livwo_cli main.cpp command_registry.cpp ${FIRE_LIVWO_APP_COMMANDS})
+add_executable(fire_livwo_cli main.cpp command_registry.cpp run_source.cpp run_report.cpp
+  ${FIRE_LIVWO_APP_COMMANDS})
 set_target_properties(fire_livwo_cli PROPERTIES OUTPUT_NAME fire_livwo
                       RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 target_include_directories(fire_livwo_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

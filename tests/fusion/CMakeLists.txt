@@ -6,9 +6,15 @@ if(TARGET fire_livwo::sim)
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
   fire_livwo_add_test(test_lio_bad_input SOURCES test_lio_bad_input.cpp
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
+  fire_livwo_add_test(test_odometry_health SOURCES test_odometry_health.cpp
+                      LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
 endif()
 fire_livwo_add_test(test_lio_synthetic SOURCES test_lio_synthetic.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_frame_assembler SOURCES test_frame_assembler.cpp LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_degeneracy_projection SOURCES test_degeneracy_projection.cpp
+                    LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_mode_policy SOURCES test_mode_policy.cpp LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_tracking_monitor SOURCES test_tracking_monitor.cpp LIBS fire_livwo::fusion)
 
 # The `fire_livwo run` command end to end on the clip, and a mode that does not exist.
 if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)

@@ -22,8 +22,8 @@ inline LioConfig config_for(const Scenario& sc) {
   LioConfig c;
   c.imu_noise = sc.calibration.imu;
   c.initializer.gravity_m_s2 = sc.calibration.gravity_mps2;
-  c.lidar_noise.range_sigma_m = sc.calibration.noise.lidar_range_m;
-  c.lidar_noise.bearing_sigma_deg = sc.calibration.noise.lidar_bearing_rad * 180.0 / M_PI;
+  c.lidar.noise.range_sigma_m = sc.calibration.noise.lidar_range_m;
+  c.lidar.noise.bearing_sigma_deg = sc.calibration.noise.lidar_bearing_rad * 180.0 / M_PI;
   return c;
 }
 

@@ -98,19 +98,19 @@ TEST(LioBadInput, RejectedFramesLeaveTheStateSound) {
 
 TEST(LioBadInput, ConfigErrorsNameKeyAndValue) {
   LioConfig c;
-  c.downsample_voxel_m = -1.0;
+  c.lidar.downsample_voxel_m = -1.0;
   try {
     c.validate();
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("LioConfig.downsample_voxel_m = -1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("LidarChannelConfig.downsample_voxel_m = -1"), std::string::npos)
         << e.what();
   }
   LioConfig d;
   d.map.voxel_size_m = 0.0;
   EXPECT_THROW(LioOdometry(d, Pose{}), std::invalid_argument);
   LioConfig e;
-  e.max_range_m = e.min_range_m;
+  e.lidar.max_range_m = e.lidar.min_range_m;
   EXPECT_THROW(e.validate(), std::invalid_argument);
 }
 

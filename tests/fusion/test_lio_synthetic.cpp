@@ -24,8 +24,8 @@ PoseError run_synthetic(bool stamp_offsets) {
   const test::Motion motion;
   const Pose T_I_L{so3::Exp(Eigen::Vector3d(0.02, -0.01, 0.03)), Eigen::Vector3d(0.1, 0.02, 0.05)};
   LioConfig config;
-  config.downsample_voxel_m = 0.2;
-  config.max_update_points = 1500;
+  config.lidar.downsample_voxel_m = 0.2;
+  config.lidar.max_update_points = 1500;
   LioOdometry lio(config, T_I_L);
   lio.set_initial_pose(motion.pose(0.0));
   FrameAssembler assembler;
@@ -83,7 +83,7 @@ TEST(LioSynthetic, IntensityFloorDropsAndCounts) {
   const test::Scene scene;
   const test::Motion motion;
   LioConfig config;
-  config.min_intensity = 1.0;  // the synthetic scans carry intensity 0
+  config.lidar.min_intensity = 1.0;  // the synthetic scans carry intensity 0
   LioOdometry lio(config, Pose{});
   FrameAssembler assembler;
   for (int k = 0; k <= 400; ++k) assembler.add(motion.imu(k / 400.0));

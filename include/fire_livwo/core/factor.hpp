@@ -85,17 +85,4 @@ struct ComponentLayout<State, ComponentList<Tags...>> {
 template <class F, class State>
 inline constexpr bool is_factor_v = detail::is_factor_for<F, State>::value;
 
-/// Embeds a factor's local Jacobian (over its components) into a full-state row block; used by
-/// tests, the degeneracy detectors and anyone who needs H in the full tangent.
-template <class F, class State>
-Eigen::Matrix<double, F::kResidualDim, State::kDof> scatter_jacobian(const FactorJacobian<F>& J) {
-  using Layout = detail::ComponentLayout<State, typename F::Components>;
-  Eigen::Matrix<double, F::kResidualDim, State::kDof> H =
-      Eigen::Matrix<double, F::kResidualDim, State::kDof>::Zero();
-  for (int a = 0; a < Layout::kCount; ++a) {
-    H.middleCols(Layout::kGlobal[a], Layout::kDof[a]) = J.middleCols(Layout::kLocal[a], Layout::kDof[a]);
-  }
-  return H;
-}
-
 }  // namespace fire_livwo

@@ -68,21 +68,22 @@ class InformationAccumulator {
     if (any) scatter<F>(H_local, g_local, cost);
   }
 
-  /// Adds an already linearized, whitened block (for measurement models that compute their own
-  /// Jacobians, e.g. with a per-point data association). J spans F-style Components.
-  template <class Components, int Rows>
-  void add_linearized(const Eigen::Matrix<double, Rows, 1>& r,
-                      const Eigen::Matrix<double, Rows, Components::kDof>& J) {
-    constexpr int K = Components::kDof;
-    if (!std::isfinite(r.sum() + J.sum())) {
+  /// Adds an information block already reduced over `Components` (H = Σ JᵀJ, g = Σ Jᵀr of
+  /// whitened rows, cost = Σ rᵀr, from `factors` factors with `rows` scalar rows in all), for measurement channels that
+  /// shape their own information before it enters the filter — e.g. the degeneracy-aware update,
+  /// which projects out the directions the geometry does not constrain (fusion/degeneracy_projection.hpp).
+  /// A block holding NaN/Inf is skipped and counted, never used.
+  template <class Components>
+  void add_information(const Eigen::Matrix<double, Components::kDof, Components::kDof>& H,
+                       const Eigen::Matrix<double, Components::kDof, 1>& g, double cost, int factors,
+                       int rows) {
+    if (!std::isfinite(H.sum() + g.sum() + cost)) {
       ++counts_.skipped_nonfinite;
       return;
     }
-    const Eigen::Matrix<double, K, K> H_local = J.transpose() * J;
-    const Eigen::Matrix<double, K, 1> g_local = J.transpose() * r;
-    ++counts_.factors_used;
-    counts_.residual_rows += Rows;
-    scatter_block<Components>(H_local, g_local, r.squaredNorm());
+    counts_.factors_used += factors;
+    counts_.residual_rows += rows;
+    scatter_block<Components>(H, g, cost);
   }
 
   /// Σ JᵀJ over the full tangent (whitened: the measurement information HᵀR⁻¹H).

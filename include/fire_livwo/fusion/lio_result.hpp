@@ -1,12 +1,19 @@
 #pragma once
-/// @file What LioOdometry reports for every frame: status (with the reason when there was no
-/// update), pose and covariance, point counts, the update result (whose information matrix the
-/// geometric degeneracy detector reads) and per-stage timing.
+/// @file What the odometry reports for every frame: status (with the reason when there was no
+/// update), tracking health, pose and covariance, the detector's O_G / D_G, the mode and the
+/// channels' reports, LiDAR point counts, the update result and per-stage timing.
 
 #include <fire_livwo/core/ieskf.hpp>
 #include <fire_livwo/core/imu_propagator.hpp>
 #include <fire_livwo/core/navigation_state.hpp>
 #include <fire_livwo/core/pose_track.hpp>
+#include <fire_livwo/detect/geometric_degeneracy.hpp>
+#include <fire_livwo/fusion/channel.hpp>
+#include <fire_livwo/fusion/lidar_preprocessor.hpp>
+#include <fire_livwo/fusion/mode_policy.hpp>
+#include <fire_livwo/fusion/tracking_monitor.hpp>
+
+#include <array>
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -31,6 +38,8 @@ enum class LioNoUpdateReason {
   kImuMissing,         ///< the IMU does not cover the scan (nothing done, state untouched)
   kSolverFailed,       ///< the normal equations were singular / non-finite (state kept)
   kPropagationFailed,  ///< the IMU propagation refused every step (state kept)
+  kInconsistent,       ///< the residuals contradicted the noise model (χ² check): update rejected
+  kNotConverged,       ///< the iterations did not converge: state updated, map not written
 };
 
 /// Readable name of a status ("ok", "no-update", ...).
@@ -67,53 +76,62 @@ inline const char* to_string(LioNoUpdateReason r) {
       return "solver-failed";
     case LioNoUpdateReason::kPropagationFailed:
       return "propagation-failed";
+    case LioNoUpdateReason::kInconsistent:
+      return "inconsistent";
+    case LioNoUpdateReason::kNotConverged:
+      return "not-converged";
   }
   return "?";
 }
 
-/// Point counts of one frame.
-struct LioPointCounts {
-  std::size_t points_in = 0;           ///< points in the scan
-  std::size_t dropped_non_finite = 0;  ///< NaN/Inf position or time offset
-  std::size_t dropped_range = 0;       ///< zero range / blind zone (< min_range_m) or > max_range_m
-  std::size_t dropped_intensity = 0;   ///< intensity below min_intensity
-  std::size_t valid = 0;               ///< points that passed the filters
-  std::size_t downsampled = 0;         ///< after the voxel grid
-  std::size_t update_points = 0;       ///< offered to the update (after max_update_points)
-  int matched = 0;                     ///< plane matches at the last iteration
-  std::size_t map_inserted = 0;        ///< points stored in the map
-};
-
 /// CPU time of each stage on the calling thread [ms] (independent of other load on the machine).
 struct LioStageTimes {
   double propagate_ms = 0.0;   ///< IMU forward propagation to the scan end
-  double undistort_ms = 0.0;   ///< filtering + backward propagation of the points
-  double downsample_ms = 0.0;  ///< voxel grid
+  double prepare_ms = 0.0;     ///< channels at the predicted state: filters, undistortion,
+                               ///< downsampling, association, information blocks
+  double detect_ms = 0.0;      ///< detectors and mode policy
   double update_ms = 0.0;      ///< iterated update with re-association
   double map_ms = 0.0;         ///< map insertion and sliding window
   double total_ms = 0.0;       ///< the whole frame
 };
 
-/// Result of LioOdometry::process().
-struct LioFrameResult {
+/// Result of Odometry::process() for one frame.
+template <class State>
+struct OdometryFrameResult {
+  static constexpr int kDof = State::kDof;
   LioStatus status = LioStatus::kInitialising;          ///< what happened
-  LioNoUpdateReason reason = LioNoUpdateReason::kNone;  ///< why no update, if none
+  LioNoUpdateReason reason = LioNoUpdateReason::kNone;  ///< why no (usable) update, if none
+  TrackingState tracking = TrackingState::kTracking;    ///< health after this frame
   double t = 0.0;                                       ///< state time = scan end [s]
   Pose T_G_I;                                           ///< body pose at t
-  NavState state;                                       ///< full state at t
-  Eigen::Matrix<double, NavState::kDof, NavState::kDof> covariance =
-      Eigen::Matrix<double, NavState::kDof, NavState::kDof>::Zero();  ///< error-state covariance
-  UpdateResult<NavState::kDof> update;  ///< iterations, convergence, counts, information
-  LioPointCounts counts;                ///< points in / dropped / used
-  LioStageTimes timing;                 ///< per-stage time [ms]
-  PropagationReport propagation;        ///< IMU steps, gaps
-  int imu_rejected = 0;                 ///< IMU samples of this frame refused (NaN, stamp back)
-  bool imu_gap = false;                 ///< an IMU interval exceeded imu_max_gap_s
+  State state;                                          ///< full state at t
+  Eigen::Matrix<double, kDof, kDof> covariance =
+      Eigen::Matrix<double, kDof, kDof>::Zero();  ///< error-state covariance
+  UpdateResult<kDof> update;                      ///< iterations, convergence, counts, information
+  GeometricDegeneracyResult geometric;  ///< O_G, D_G (eqs. 21–23) at the predicted state
+  bool geometric_evaluated = false;     ///< a geometric channel had data (else O_G is not set)
+  ModeDecision decision;                ///< mode and channel weights in force
+  std::array<ChannelReport, kChannelKinds> channels{};  ///< per kind (has_data false if absent)
+  LidarPointCounts counts;       ///< LiDAR points in / dropped / used
+  LioStageTimes timing;          ///< per-stage time [ms]
+  PropagationReport propagation; ///< IMU steps, gaps
+  int imu_rejected = 0;          ///< IMU samples of this frame refused (NaN, stamp back)
+  bool imu_gap = false;          ///< an IMU interval exceeded imu_max_gap_s
+  bool usable = false;           ///< converged, consistent update with enough matches
+  bool map_written = false;      ///< this frame's points entered the map
+  std::size_t map_inserted = 0;  ///< points stored in the map this frame
 
   /// True when the state is estimated (initialised and not before the first frame).
   bool has_pose() const { return status != LioStatus::kInitialising; }
-  /// True when the LiDAR updated the state.
+  /// True when a channel updated the state.
   bool updated() const { return status == LioStatus::kOk; }
+  /// The report of one channel kind.
+  const ChannelReport& channel(ChannelKind k) const {
+    return channels[static_cast<std::size_t>(k)];
+  }
 };
+
+/// The per-frame result of the LiDAR-inertial odometry on NavState.
+using LioFrameResult = OdometryFrameResult<NavState>;
 
 }  // namespace fire_livwo

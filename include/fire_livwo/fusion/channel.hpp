@@ -1,0 +1,92 @@
+#pragma once
+/// @file The measurement-channel contract of Odometry<State, Channels...> (DESIGN.md, "the
+/// odometry over measurement channels"). A channel owns one sensor's stages:
+///
+///   struct MyChannel {
+///     static constexpr ChannelKind kKind = ChannelKind::kRadar;  // which weight it takes
+///     static constexpr bool kGeometric = true;    // its information enters the detector O_G
+///     const char* name() const;
+///     // At the predicted state, before the update: undistort with ctx.track, associate, build
+///     // the pose information block the detector reads. Fills report; false: no data this frame.
+///     bool prepare(const ChannelContext<State>& ctx, ChannelReport& report);
+///     void set_weight(double w);                  // from the ModePolicy; 0 switches it off
+///     // The measurement model of IteratedEskf::update() (re-association per iteration).
+///     void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc);
+///     // After the update: counts, the final noise scale, whether it constrained the state.
+///     void finish(const State& x, ChannelReport& report);
+///     // Pose information at the predicted state over (δθ, δp) (raw, before any projection).
+///     const Eigen::Matrix<double, 6, 6>& prior_information() const;
+///     // Insert this frame's data into the shared map at the posterior (only after a usable update).
+///     std::size_t insert(VoxelMap& map, const State& x, const Eigen::Matrix<double, 6, 6>& P_pose);
+///   };
+///
+/// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
+
+#include <fire_livwo/core/pose_track.hpp>
+#include <fire_livwo/fusion/lio_frame.hpp>
+#include <fire_livwo/map/voxel_map.hpp>
+
+#include <Eigen/Core>
+
+namespace fire_livwo {
+
+/// The sensor behind a channel; the mode policy weighs channels by kind.
+enum class ChannelKind { kLidar = 0, kRadar = 1, kDoppler = 2, kWheel = 3, kCamera = 4 };
+/// Number of channel kinds.
+inline constexpr int kChannelKinds = 5;
+
+/// Readable name of a channel kind ("lidar", ...).
+inline const char* to_string(ChannelKind k) {
+  switch (k) {
+    case ChannelKind::kLidar:
+      return "lidar";
+    case ChannelKind::kRadar:
+      return "radar";
+    case ChannelKind::kDoppler:
+      return "doppler";
+    case ChannelKind::kWheel:
+      return "wheel";
+    case ChannelKind::kCamera:
+      return "camera";
+  }
+  return "?";
+}
+
+/// What the odometry hands every channel at the predicted state.
+template <class State>
+struct ChannelContext {
+  const LioFrame* frame = nullptr;  ///< this frame's measurements
+  const PoseTrack* track = nullptr; ///< IMU-rate poses over the frame (for undistortion)
+  const State* x = nullptr;         ///< the predicted state at the frame end
+  Eigen::Matrix<double, 6, 6> P_pose = Eigen::Matrix<double, 6, 6>::Zero();  ///< its pose block
+  const VoxelMap* map = nullptr;    ///< the shared map (read-only before the update)
+  /// Lost: associate as far as the pose uncertainty can move a point (find_plane_within).
+  bool widen_search = false;
+};
+
+/// What one channel did in one frame.
+struct ChannelReport {
+  ChannelKind kind = ChannelKind::kLidar;  ///< which sensor
+  bool has_data = false;                   ///< the frame held usable data for it
+  double weight = 0.0;                     ///< weight from the mode policy (0: off)
+  int offered = 0;                         ///< residuals offered to the association
+  int matched_first = 0;                   ///< associated at the predicted state
+  int matched = 0;                         ///< associated at the last iteration
+  bool suppressed = false;                 ///< too few matches / too low a ratio: added nothing
+  double noise_scale = 1.0;                ///< R inflation from the residuals (≥ 1)
+  int dropped_directions = 0;              ///< degeneracy-aware update: directions projected out
+  /// The weakest direction of the channel's information (δθ·L, δp), unit.
+  Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
+  double condition = 0.0;                  ///< λ_max / λ_min of the scaled information
+  /// Eigenvalues of the scaled (and debiased) information the projection decided on,
+  /// descending (1/m²).
+  Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
+  double range_m = 0.0;                    ///< characteristic range L of the scaling (m)
+  double prepare_ms = 0.0;                 ///< CPU time of prepare() [ms]
+  /// Matched / offered at the predicted state (0 without offers).
+  double match_ratio() const {
+    return offered > 0 ? static_cast<double>(matched_first) / offered : 0.0;
+  }
+};
+
+}  // namespace fire_livwo

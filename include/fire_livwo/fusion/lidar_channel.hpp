@@ -1,0 +1,236 @@
+#pragma once
+/// @file The LiDAR channel of the odometry (paper eq. (5), FAST-LIO2 / VoxelMap): preprocessing
+/// at the predicted state (lidar_preprocessor.hpp), point-to-plane association with the VoxelMap
+/// re-done at every iteration (map/point_plane_association.hpp, shared with the registration),
+/// IRLS weights, a noise scale estimated from the residuals, and the degeneracy-aware update
+/// (degeneracy_projection.hpp): the channel reduces its rows to one 6×6 pose block and hands the
+/// filter only the directions the geometry constrains.
+///
+/// Residual r = nᵀ(R_G_I·ᴵp + p_G_I − q)/σ, ∂r/∂δθ = (ᴵp × R_G_Iᵀn)ᵀ/σ, ∂r/∂δp = nᵀ/σ — the
+/// PointToPlaneFactor's linearisation (factors/point_to_plane_factor.hpp, Jacobian-tested), with
+/// weights and the projection applied to the reduced block.
+
+#include <fire_livwo/core/information_accumulator.hpp>
+#include <fire_livwo/core/navigation_state.hpp>
+#include <fire_livwo/factors/point_to_plane_factor.hpp>
+#include <fire_livwo/fusion/channel.hpp>
+#include <fire_livwo/fusion/degeneracy_projection.hpp>
+#include <fire_livwo/fusion/lidar_preprocessor.hpp>
+#include <fire_livwo/fusion/stage_timer.hpp>
+#include <fire_livwo/map/point_plane_association.hpp>
+#include <fire_livwo/map/voxel_map.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace fire_livwo {
+
+/// The LiDAR point-to-plane channel over states holding (R_G_I, p_G_I); see the file comment.
+template <class State>
+class LidarChannel {
+ public:
+  static constexpr ChannelKind kKind = ChannelKind::kLidar;
+  static constexpr bool kGeometric = true;
+  using PoseComponents = ComponentList<nav::R_G_I, nav::p_G_I>;
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+  /// @param config  validated here (throws std::invalid_argument naming the key and value)
+  /// @param T_I_L   LiDAR extrinsic (maps LiDAR-frame points into I)
+  LidarChannel(const LidarChannelConfig& config, const Pose& T_I_L)
+      : config_(validated(config)), T_I_L_(T_I_L), pre_(config, T_I_L) {}
+
+  /// "lidar".
+  const char* name() const { return "lidar"; }
+  /// The configuration in use.
+  const LidarChannelConfig& config() const { return config_; }
+  /// The extrinsic.
+  const Pose& extrinsic() const { return T_I_L_; }
+
+  /// Filters the frame's scan (NaN, range, intensity), undistorts and samples it, associates the
+  /// update points at the predicted state and chooses the kept directions. Returns false when
+  /// there is nothing to offer (no scan, or fewer valid points than min_scan_points).
+  bool prepare(const ChannelContext<State>& ctx, ChannelReport& report) {
+    ScopedStageTimer timer(report.prepare_ms);
+    report.kind = kKind;
+    report.weight = weight_;
+    prior_info_.setZero();
+    projection_ = DegeneracyProjection{};
+    assoc_.clear();
+    suppressed_ = true;
+    final_matched_ = 0;
+    noise_scale_ = 1.0;
+    counts_ = LidarPointCounts{};
+    pre_.filter(ctx.frame->scan, counts_);
+    if (counts_.valid < static_cast<std::size_t>(config_.min_scan_points)) return false;
+    pre_.undistort_and_sample(*ctx.track, ctx.frame->t_end, counts_);
+    report.offered = static_cast<int>(counts_.update_points);
+    report.has_data = report.offered > 0;
+    if (!report.has_data || ctx.map == nullptr) return false;
+    map_ = ctx.map;
+    P_gate_ = ctx.P_pose;
+    options_.variance_floor_m2 = config_.residual_variance_floor_m2;
+    options_.max_search_m = ctx.widen_search ? config_.lost_search_max_m : 0.0;
+    associate(*ctx.x);
+    // The information of the geometry at the predicted state: what the detector and the
+    // projection read (unweighted rows, before any robust weight or projection).
+    const Mat3d& R = ctx.x->template get<nav::R_G_I>();
+    Matrix6 tilt_info = Matrix6::Zero();  // E[ΔJᵀΔJ] of the normals' noise (degeneracy_projection.hpp)
+    double sum_r2 = 0.0;
+    for (const Association& a : assoc_) {
+      Vector6 J;
+      J.template head<3>() = a.J_theta_unit;
+      J.template tail<3>() = a.n;
+      const double w = a.inv_sigma * a.inv_sigma;
+      prior_info_.noalias() += w * J * J.transpose();
+      sum_r2 += a.p_I.squaredNorm();
+      if (config_.degeneracy.debias_normal_noise) {
+        Eigen::Matrix<double, 3, 6> A;
+        A.template leftCols<3>() = -R * so3::hat(a.p_I);
+        A.template rightCols<3>().setIdentity();
+        tilt_info.noalias() += w * A.transpose() * a.cov_n * A;
+      }
+    }
+    const double range_m =
+        assoc_.empty() ? 0.0 : std::sqrt(sum_r2 / static_cast<double>(assoc_.size()));
+    projection_ = DegeneracyProjection::from_information(prior_info_ - tilt_info,
+                                                         config_.degeneracy, range_m);
+    report.matched_first = static_cast<int>(assoc_.size());
+    suppressed_ = report.matched_first < config_.min_matched_points ||
+                  report.match_ratio() < config_.min_match_ratio;
+    report.suppressed = suppressed_;
+    report.dropped_directions = projection_.dropped();
+    report.weakest_direction = projection_.weakest_direction();
+    report.condition = projection_.condition();
+    report.eigenvalues = projection_.eigenvalues();
+    report.range_m = projection_.range_m();
+    return true;
+  }
+
+  /// Weight from the mode policy (0 switches the channel off).
+  void set_weight(double w) { weight_ = w; }
+  /// Current weight.
+  double weight() const { return weight_; }
+
+  /// Measurement model of IteratedEskf::update(): re-associates at iterate x (iteration 0 reuses
+  /// the association of prepare(), made at the same state), reduces the weighted rows to the pose
+  /// block, scales by the noise estimate and projects out the dropped directions.
+  void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
+    if (suppressed_ || !(weight_ > 0.0) || map_ == nullptr) return;
+    if (iteration > 0) associate(x);
+    const Mat3d& R = x.template get<nav::R_G_I>();
+    const Vec3d& t = x.template get<nav::p_G_I>();
+    Matrix6 H = Matrix6::Zero();
+    Vector6 g = Vector6::Zero();
+    double sum_w = 0.0, sum_wr2 = 0.0, cost = 0.0;
+    const double c = config_.robust.cauchy_scale;
+    for (const Association& a : assoc_) {
+      const double r = a.inv_sigma * a.n.dot(R * a.p_I + t - a.q);
+      if (!std::isfinite(r)) continue;
+      const double w = c > 0.0 ? 1.0 / (1.0 + (r / c) * (r / c)) : 1.0;
+      Vector6 J;
+      J.template head<3>() = a.inv_sigma * a.p_I.cross(R.transpose() * a.n);
+      J.template tail<3>() = a.inv_sigma * a.n;
+      H.noalias() += w * J * J.transpose();
+      g.noalias() += (w * r) * J;
+      sum_w += w;
+      sum_wr2 += w * r * r;
+      cost += w * r * r;
+    }
+    const int rows = static_cast<int>(assoc_.size());
+    if (rows == 0 || !(sum_w > 0.0)) return;
+    noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, sum_wr2 / sum_w) : 1.0;
+    const double k = weight_ / noise_scale_;
+    final_matched_ = rows;
+    acc.template add_information<PoseComponents>(projection_.project_information(k * H),
+                                                 projection_.project_gradient(k * g), k * cost,
+                                                 rows, rows);
+  }
+
+  /// After the update: the report's final counts.
+  void finish(const State& /*x*/, ChannelReport& report) {
+    report.matched = final_matched_;
+    report.noise_scale = noise_scale_;
+    counts_.matched = final_matched_;
+  }
+
+  /// True when the channel added information to the last update.
+  bool contributed() const { return !suppressed_ && weight_ > 0.0 && final_matched_ > 0; }
+  /// The frame is inconsistent with the map: the residuals needed more than max_noise_scale.
+  bool inconsistent() const { return contributed() && noise_scale_ > config_.robust.max_noise_scale; }
+
+  /// Pose information at the predicted state over (δθ, δp), raw (the detector's H_G).
+  const Matrix6& prior_information() const { return prior_info_; }
+  /// The projection chosen for this frame.
+  const DegeneracyProjection& projection() const { return projection_; }
+
+  /// Inserts the frame's downsampled points at the posterior pose; returns how many were stored.
+  std::size_t insert(VoxelMap& map, const State& x, const Matrix6& P_pose) {
+    ScanPose pose;
+    pose.R_G_I = x.template get<nav::R_G_I>();
+    pose.p_G_I = x.template get<nav::p_G_I>();
+    pose.cov_pose = P_pose;
+    pose.R_I_S = T_I_L_.R;
+    pose.p_I_S = T_I_L_.p;
+    const InsertResult ins = map.insert_scan(pre_.points_L(), config_.noise, pose);
+    counts_.map_inserted = ins.inserted;
+    return ins.inserted;
+  }
+
+  /// Point counts of the current frame.
+  const LidarPointCounts& counts() const { return counts_; }
+  /// The downsampled, undistorted points of the last frame in L at its end [m].
+  const std::vector<Eigen::Vector3d>& points_L() const { return pre_.points_L(); }
+
+ private:
+  struct Association {
+    Vec3d p_I;           // the point in I
+    Vec3d n;             // unit normal in G
+    Vec3d q;             // plane centre in G
+    Vec3d J_theta_unit;  // ᴵp × Rᵀn at the association state (for the prior information)
+    Mat3d cov_n;         // covariance of the plane normal
+    double inv_sigma;    // 1 / σ of the distance
+  };
+
+  static const LidarChannelConfig& validated(const LidarChannelConfig& c) {
+    c.validate();
+    return c;
+  }
+
+  void associate(const State& x) {
+    const Mat3d& R = x.template get<nav::R_G_I>();
+    const Vec3d& t = x.template get<nav::p_G_I>();
+    const std::vector<Eigen::Vector3d>& p_I = pre_.update_points_I();
+    const std::vector<Eigen::Matrix3d>& cov_I = pre_.update_covariances_I();
+    assoc_.clear();
+    PointPlaneAssociation out;
+    for (std::size_t i = 0; i < p_I.size(); ++i) {
+      if (!associate_point_to_plane(*map_, p_I[i], cov_I[i], R, t, P_gate_, options_, out)) {
+        continue;
+      }
+      assoc_.push_back(Association{p_I[i], out.normal_G, out.center_G,
+                                   p_I[i].cross(R.transpose() * out.normal_G),
+                                   out.match.plane_covariance.template topLeftCorner<3, 3>(),
+                                   1.0 / out.sigma_m});
+    }
+  }
+
+  LidarChannelConfig config_;
+  Pose T_I_L_;
+  LidarPreprocessor pre_;
+  LidarPointCounts counts_;
+  const VoxelMap* map_ = nullptr;
+  Matrix6 P_gate_ = Matrix6::Zero();
+  PointPlaneAssociationOptions options_;
+  std::vector<Association> assoc_;
+  Matrix6 prior_info_ = Matrix6::Zero();
+  DegeneracyProjection projection_;
+  double weight_ = 1.0;
+  double noise_scale_ = 1.0;
+  int final_matched_ = 0;
+  bool suppressed_ = true;
+};
+
+}  // namespace fire_livwo

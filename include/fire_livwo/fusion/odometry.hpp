@@ -1,0 +1,415 @@
+#pragma once
+/// @file The odometry over measurement channels (DESIGN.md): one iterated ESKF over a manifold
+/// state and a std::tuple of channels (LiDAR now; radar, Doppler, wheel, camera arrive as new
+/// channel types, never as edits of this file). process() follows the paper:
+///   IMU in → forward propagation (eq. 1) → channels prepare at the predicted state (undistort,
+///   associate) → detectors (O_G from the geometric channels' information only, eqs. 21–23) →
+///   ModePolicy (channel weights, hysteresis) → one update (eq. 4) → health (tracking /
+///   degraded / lost) → map insertion, only after a converged, consistent update.
+/// See channel.hpp for the channel contract and tracking_monitor.hpp for the health rules.
+///
+/// Bad input never corrupts the state: a channel without data contributes nothing and says so,
+/// a scan ending before the filter time or not covered by the IMU is refused untouched, IMU
+/// samples that go backwards are refused by the propagator and counted, IMU gaps are reported.
+
+#include <fire_livwo/core/ieskf.hpp>
+#include <fire_livwo/core/imu_initializer.hpp>
+#include <fire_livwo/core/imu_propagator.hpp>
+#include <fire_livwo/core/navigation_state.hpp>
+#include <fire_livwo/core/pose_track.hpp>
+#include <fire_livwo/detect/geometric_degeneracy.hpp>
+#include <fire_livwo/fusion/channel.hpp>
+#include <fire_livwo/fusion/lio_config.hpp>
+#include <fire_livwo/fusion/lio_frame.hpp>
+#include <fire_livwo/fusion/lio_result.hpp>
+#include <fire_livwo/fusion/mode_policy.hpp>
+#include <fire_livwo/fusion/stage_timer.hpp>
+#include <fire_livwo/fusion/tracking_monitor.hpp>
+#include <fire_livwo/map/voxel_map.hpp>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+namespace fire_livwo {
+
+/// The odometry; see the file comment. Not thread-safe.
+template <class State, class... Channels>
+class Odometry {
+ public:
+  using Filter = IteratedEskf<State>;
+  using Result = OdometryFrameResult<State>;
+  using Covariance = typename Filter::Covariance;
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+  /// @param config    validated here (throws std::invalid_argument naming the key and value)
+  /// @param channels  the measurement channels, moved in
+  explicit Odometry(const LioConfig& config, Channels... channels)
+      : config_(validated(config)),
+        initializer_(config.initializer),
+        propagator_(ImuProcessModel(config.imu_noise), config.imu_max_gap_s),
+        map_(config.map),
+        detector_(config.detector),
+        policy_(config.policy),
+        monitor_(config.tracking),
+        channels_(std::move(channels)...) {}
+
+  /// Sets the start pose T_G_I used at initialisation (the paper's known start pose): position
+  /// and yaw are taken from it, roll and pitch from gravity (or the whole attitude, see
+  /// LioConfig::use_initial_tilt). Throws std::invalid_argument when the pose is not finite.
+  void set_initial_pose(const Pose& T_G_I) {
+    if (!T_G_I.R.allFinite() || !T_G_I.p.allFinite()) {
+      throw std::invalid_argument("Odometry::set_initial_pose: the pose is not finite");
+    }
+    initial_pose_ = T_G_I;
+  }
+
+  /// Processes one frame (paper order, see the file comment).
+  Result process(const LioFrame& frame) {
+    Result result;
+    {
+      ScopedStageTimer total(result.timing.total_ms);
+      process_into(frame, result);
+    }
+    return result;
+  }
+
+  /// True once the IMU initialisation is done.
+  bool initialised() const { return filter_ != nullptr; }
+  /// The filter (valid when initialised()).
+  const Filter& filter() const { return *filter_; }
+  /// Filter time [s] (valid when initialised()).
+  double time() const { return propagator_.time(); }
+  /// The map.
+  const VoxelMap& map() const { return map_; }
+  /// The configuration in use.
+  const LioConfig& config() const { return config_; }
+  /// The IMU initialisation (valid when initialised()).
+  const ImuInitialization& initialization() const { return initializer_.result(); }
+  /// Frames processed.
+  std::size_t frames() const { return frames_; }
+  /// Tracking health.
+  const TrackingMonitor& health() const { return monitor_; }
+  /// The channel of type C.
+  template <class C>
+  const C& channel() const {
+    return std::get<C>(channels_);
+  }
+
+ protected:
+  /// The channel of type C (mutable, for derived facades).
+  template <class C>
+  C& channel_mut() {
+    return std::get<C>(channels_);
+  }
+
+ private:
+  static const LioConfig& validated(const LioConfig& c) {
+    c.validate();
+    return c;
+  }
+  template <class F>
+  void for_each_channel(F&& f) {
+    std::apply([&f](auto&... c) { (f(c), ...); }, channels_);
+  }
+
+  void process_into(const LioFrame& frame, Result& result) {
+    ++frames_;
+    feed_imu(frame, result);            // IMU in (static initialisation first)
+    if (!accept_frame(frame, result)) return;
+    if (!propagate(frame, result)) return;  // eq. (1), pose track for undistortion
+    prepare_channels(frame, result);    // undistort, associate at the predicted state
+    detect_and_decide(result);          // O_G (eqs. 21–23) → ModePolicy → weights
+    if (!map_built_) return build_map(result);
+    update(result);                     // one iterated update over the channels (eq. 4)
+    judge(result);                      // usable? tracking / degraded / lost
+    write_map(result);                  // only after a converged, consistent update
+  }
+
+  void feed_imu(const LioFrame& frame, Result& result) {
+    for (const ImuSample& s : frame.imu) {
+      if (!initialised()) {
+        const int skipped = initializer_.skipped_samples();
+        const ImuInitStatus st = initializer_.add(s);
+        result.imu_rejected += initializer_.skipped_samples() - skipped;
+        if (st == ImuInitStatus::kReady) {
+          initialise_filter();
+          ImuSample scaled = s;
+          scaled.acc *= acc_scale_;
+          propagator_.reset(initializer_.result().t, scaled);
+        }
+        continue;
+      }
+      ImuSample scaled = s;
+      scaled.acc *= acc_scale_;
+      if (!propagator_.add(scaled)) ++result.imu_rejected;
+    }
+  }
+
+  // Refuses frames that cannot be processed, leaving the filter untouched.
+  bool accept_frame(const LioFrame& frame, Result& result) {
+    result.counts.points_in = frame.scan.points.size();
+    if (!initialised()) {
+      result.status = LioStatus::kInitialising;
+      return false;
+    }
+    fill_state(result);
+    // Scans that began inside the static window are part of the initialisation.
+    if (!map_built_ && !(frame.scan.t >= initializer_.result().t)) {
+      result.status = LioStatus::kInitialising;
+      return false;
+    }
+    result.status = LioStatus::kNoUpdate;
+    if (!std::isfinite(frame.t_end) || !(frame.t_end > propagator_.time())) {
+      result.reason = LioNoUpdateReason::kStampBackwards;
+      return false;
+    }
+    if (!frame.imu_covers_end) {
+      result.reason = LioNoUpdateReason::kImuMissing;
+      return false;
+    }
+    return true;
+  }
+
+  bool propagate(const LioFrame& frame, Result& result) {
+    {
+      ScopedStageTimer timer(result.timing.propagate_ms);
+      result.propagation = propagator_.propagate_to(*filter_, frame.t_end, &track_);
+    }
+    result.imu_gap = result.propagation.gap_exceeded;
+    fill_state(result);
+    if (result.propagation.steps == 0 && result.propagation.failed_steps > 0) {
+      result.reason = LioNoUpdateReason::kPropagationFailed;
+      result.tracking = monitor_.update(FrameVerdict{false, false, false, "propagation failed"});
+      return false;
+    }
+    return true;
+  }
+
+  void prepare_channels(const LioFrame& frame, Result& result) {
+    ScopedStageTimer timer(result.timing.prepare_ms);
+    ChannelContext<State> ctx;
+    ctx.frame = &frame;
+    ctx.track = &track_;
+    ctx.x = &filter_->state();
+    ctx.P_pose = pose_covariance();
+    ctx.map = &map_;
+    ctx.widen_search = monitor_.state() == TrackingState::kLost;
+    for_each_channel([&](auto& c) {
+      ChannelReport& report = result.channels[static_cast<std::size_t>(c.kKind)];
+      c.prepare(ctx, report);
+      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
+    });
+  }
+
+  void detect_and_decide(Result& result) {
+    ScopedStageTimer timer(result.timing.detect_ms);
+    Matrix6 H = Matrix6::Zero();
+    bool any = false;
+    for_each_channel([&](auto& c) {
+      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+        if (result.channels[static_cast<std::size_t>(c.kKind)].has_data) {
+          H += c.prior_information();
+          any = true;
+        }
+      }
+    });
+    ObservabilityReadings readings;
+    if (any) {
+      result.geometric = detector_.evaluate(H);
+      result.geometric_evaluated = true;
+      readings.o_g = result.geometric.observability;
+    }
+    result.decision = policy_.decide(readings);
+    for_each_channel([&](auto& c) {
+      const double w = result.decision.weights[c.kKind];
+      c.set_weight(w);
+      result.channels[static_cast<std::size_t>(c.kKind)].weight = w;
+    });
+  }
+
+  void build_map(Result& result) {
+    ScopedStageTimer timer(result.timing.map_ms);
+    write_channels(result);
+    map_built_ = true;
+    result.status = LioStatus::kMapInitialised;
+    result.usable = true;
+  }
+
+  void update(Result& result) {
+    ScopedStageTimer timer(result.timing.update_ms);
+    const State x_prior = filter_->state();
+    const Covariance P_prior = filter_->covariance();
+    result.update = std::apply(
+        [this](auto&... c) { return filter_->update(config_.ieskf, c...); }, channels_);
+    bool inconsistent = false;
+    for_each_channel([&](auto& c) {
+      c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
+      inconsistent = inconsistent || c.inconsistent();
+      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
+    });
+    if (result.update.updated && inconsistent) {
+      filter_->reset(x_prior, P_prior);  // the χ² check failed: keep the prediction
+      result.update.updated = false;
+      result.reason = LioNoUpdateReason::kInconsistent;
+    }
+    if (result.update.updated) {
+      result.status = LioStatus::kOk;
+      result.reason = result.update.converged ? LioNoUpdateReason::kNone
+                                              : LioNoUpdateReason::kNotConverged;
+    } else if (result.reason != LioNoUpdateReason::kInconsistent) {
+      result.reason = no_update_reason(result);
+    }
+    fill_state(result);
+  }
+
+  LioNoUpdateReason no_update_reason(const Result& result) const {
+    if (result.update.solver_failed) return LioNoUpdateReason::kSolverFailed;
+    const LidarPointCounts& c = result.counts;
+    if (c.points_in > 0 || c.valid > 0) {
+      if (c.valid == 0) return LioNoUpdateReason::kEmptyScan;
+      if (c.valid < static_cast<std::size_t>(config_.lidar.min_scan_points)) {
+        return LioNoUpdateReason::kTooSparse;
+      }
+    } else {
+      bool any = false;
+      for (const ChannelReport& r : result.channels) any = any || r.has_data;
+      if (!any) return LioNoUpdateReason::kEmptyScan;
+    }
+    return LioNoUpdateReason::kTooFewMatches;
+  }
+
+  void judge(Result& result) {
+    const State& x = filter_->state();
+    const bool diverged = x.template get<nav::b_a>().norm() > config_.tracking.max_acc_bias_m_s2 ||
+                          x.template get<nav::b_g>().norm() > config_.tracking.max_gyro_bias_rad_s;
+    bool dropped = false;
+    for (const ChannelReport& r : result.channels) dropped = dropped || r.dropped_directions > 0;
+    result.usable = result.update.updated && result.update.converged && !diverged;
+    FrameVerdict v;
+    v.usable_update = result.usable;
+    v.degenerate = dropped || (result.geometric_evaluated && result.decision.geometric_degenerate);
+    v.diverged = diverged;
+    v.why = to_string(result.reason);
+    result.tracking = monitor_.update(v);
+    if (monitor_.entered_lost()) inflate_for_relocalisation();
+  }
+
+  void write_map(Result& result) {
+    if (!result.usable || result.tracking == TrackingState::kLost) return;
+    ScopedStageTimer timer(result.timing.map_ms);
+    write_channels(result);
+  }
+
+  void write_channels(Result& result) {
+    const Matrix6 P_pose = pose_covariance();
+    std::size_t inserted = 0;
+    for_each_channel([&](auto& c) { inserted += c.insert(map_, filter_->state(), P_pose); });
+    for_each_channel([&](auto& c) {
+      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
+    });
+    map_.update_local_map(filter_->state().template get<nav::p_G_I>());
+    result.map_written = true;
+    result.map_inserted = inserted;
+  }
+
+  // Lost: the pose may be off by more than its covariance says; grow it so the widened
+  // association (find_plane_within over 3σ) can reach the right planes again.
+  void inflate_for_relocalisation() {
+    Covariance P = filter_->covariance();
+    constexpr int r0 = State::template offset<nav::R_G_I>();
+    constexpr int p0 = State::template offset<nav::p_G_I>();
+    const double sa = config_.tracking.lost_inflate_attitude_rad;
+    const double sp = config_.tracking.lost_inflate_position_m;
+    P.template block<3, 3>(r0, r0) += Eigen::Matrix3d::Identity() * sa * sa;
+    P.template block<3, 3>(p0, p0) += Eigen::Matrix3d::Identity() * sp * sp;
+    filter_->reset(filter_->state(), P);
+  }
+
+  Matrix6 pose_covariance() const {
+    constexpr int r0 = State::template offset<nav::R_G_I>();
+    constexpr int p0 = State::template offset<nav::p_G_I>();
+    static_assert(p0 == r0 + 3, "the pose block (δθ, δp) must be contiguous in the state");
+    return filter_->covariance().template block<6, 6>(r0, r0);
+  }
+
+  void initialise_filter() {
+    const ImuInitialization& init = initializer_.result();
+    State x;
+    const NavState nav0 = init.state();
+    x.template get<nav::R_G_I>() = nav0.get<nav::R_G_I>();
+    x.template get<nav::p_G_I>() = nav0.get<nav::p_G_I>();
+    x.template get<nav::v_G>() = nav0.get<nav::v_G>();
+    x.template get<nav::b_g>() = nav0.get<nav::b_g>();
+    x.template get<nav::b_a>() = nav0.get<nav::b_a>();
+    x.template get<nav::g_G>() = nav0.get<nav::g_G>();
+    if (initial_pose_) {
+      x.template get<nav::p_G_I>() = initial_pose_->p;
+      // Roll and pitch from gravity, yaw from the given pose ...
+      const Mat3d& R_tilt = init.R_G_I;
+      const double dyaw = yaw_of(initial_pose_->R) - yaw_of(R_tilt);
+      x.template get<nav::R_G_I>() = so3::Exp(Vec3d(0.0, 0.0, dyaw)) * R_tilt;
+      if (config_.use_initial_tilt) {
+        // ... or the whole given attitude, the static specific-force residual being the bias:
+        // at rest a_m = R_G_Iᵀ·(−g_G) + b_a, and the mean a_m points along R_tiltᵀ·z.
+        const Vec3d acc_mean = R_tilt.transpose() * Vec3d::UnitZ() * init.measured_gravity_m_s2;
+        const Vec3d b_a = acc_mean + initial_pose_->R.transpose() * init.gravity_G;
+        if (b_a.norm() <= config_.max_initial_acc_bias_m_s2) {
+          x.template get<nav::R_G_I>() = initial_pose_->R;
+          x.template get<nav::b_a>() = b_a;
+        }
+      }
+    }
+    const LioInitialSigmas& s = config_.initial;
+    Covariance P = Covariance::Identity();  // augmented components: unit σ until configured
+    const auto set = [&P](int offset, double sigma) {
+      P.template block<3, 3>(offset, offset) = Mat3d::Identity() * sigma * sigma;
+    };
+    set(State::template offset<nav::R_G_I>(), s.attitude_rad);
+    set(State::template offset<nav::p_G_I>(), s.position_m);
+    set(State::template offset<nav::v_G>(), s.velocity_mps);
+    set(State::template offset<nav::b_g>(), s.gyro_bias_rad_s);
+    set(State::template offset<nav::b_a>(), s.acc_bias_m_s2);
+    set(State::template offset<nav::g_G>(), s.gravity_m_s2);
+    filter_ = std::make_unique<Filter>(x, P);
+    acc_scale_ = init.acc_unit_scale;
+  }
+
+  void fill_state(Result& result) const {
+    const State& x = filter_->state();
+    result.t = propagator_.time();
+    result.state = x;
+    result.covariance = filter_->covariance();
+    result.T_G_I = Pose{x.template get<nav::R_G_I>(), x.template get<nav::p_G_I>()};
+    result.tracking = monitor_.state();
+  }
+
+  static double yaw_of(const Mat3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+  template <class C, class = void>
+  struct has_lidar_counts : std::false_type {};
+  template <class C>
+  struct has_lidar_counts<C, std::void_t<decltype(std::declval<const C&>().counts())>>
+      : std::true_type {};
+
+  LioConfig config_;
+  std::optional<Pose> initial_pose_;
+  ImuInitializer initializer_;
+  ImuPropagator propagator_;
+  std::unique_ptr<Filter> filter_;
+  VoxelMap map_;
+  GeometricDegeneracyDetector detector_;
+  ModePolicy policy_;
+  TrackingMonitor monitor_;
+  std::tuple<Channels...> channels_;
+  PoseTrack track_;
+  bool map_built_ = false;
+  std::size_t frames_ = 0;
+  double acc_scale_ = 1.0;
+};
+
+}  // namespace fire_livwo

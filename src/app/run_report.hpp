@@ -1,0 +1,112 @@
+#pragma once
+/// @file `fire_livwo run`'s bookkeeping: one row per frame (error and σ against ground truth,
+/// NEES, tracking state, mode, O_G / D_G, channel counts, per-stage time), the failure
+/// criterion, and the outputs frames.csv and summary.json (keys in docs/lio.md).
+///
+/// Failure (`failed` in summary.json), declared at the first frame where
+///  - the state or covariance is not finite, or the update solver failed 3 frames in a row;
+///  - the odometry stayed lost for `lost_frames` frames in a row (it did not recover);
+///  - the position covariance blew up: 1σ along its worst axis above `max_sigma_m`;
+///  - with ground truth: the position error exceeds max(`max_err_m`, `max_err_pct` % of the
+///    distance travelled so far).
+/// Every score in summary.json (AvgErr, ATE, drift, consistency) covers the trajectory up to the
+/// failure only: what came after is dead reckoning, not the system's result.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <fire_livwo/eval/odometry_metrics.hpp>
+#include <fire_livwo/eval/stamped_pose.hpp>
+#include <fire_livwo/fusion/lio_result.hpp>
+
+#include "run_source.hpp"
+
+namespace fire_livwo::app {
+
+/// When a run counts as failed (see the file comment).
+struct FailureCriterion {
+  int lost_frames = 20;       ///< frames in a row in the lost state
+  double max_sigma_m = 2.0;   ///< position 1σ along the worst axis [m]
+  double max_err_m = 5.0;     ///< position error [m] ...
+  double max_err_pct = 10.0;  ///< ... and % of the distance travelled
+};
+
+/// One frames.csv row.
+struct FrameRow {
+  double t = 0.0, s = 0.0;
+  const char* status = "";
+  const char* reason = "";
+  const char* tracking = "";
+  const char* mode = "";
+  Eigen::Vector3d err = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();  ///< per axis of G [m]
+  double sigma_max = 0.0;                           ///< worst axis [m]
+  double nees = std::numeric_limits<double>::quiet_NaN();  ///< position NEES (3 DoF)
+  double o_g = std::numeric_limits<double>::quiet_NaN(), s_p = 0.0, s_r = 0.0;
+  int d_g = 0, dropped = 0, iterations = 0, converged = 0, map_written = 0;
+  Eigen::Matrix<double, 6, 1> weak = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Zero();
+  double range_m = 0.0;
+  std::size_t valid = 0, downsampled = 0;
+  int offered = 0, matched_first = 0, matched = 0;
+  double noise_scale = 1.0;
+  LioStageTimes timing;
+};
+
+/// Collects the frames of one run and writes its outputs.
+class RunRecorder {
+ public:
+  RunRecorder(const GroundTruth& truth, const FailureCriterion& criterion)
+      : truth_(truth), criterion_(criterion) {}
+
+  /// Books one frame's result.
+  void record(const LioFrameResult& r);
+
+  /// The estimated trajectory (every frame with a new pose).
+  const StampedTrajectory& estimate() const { return estimate_; }
+  /// True once the failure criterion fired.
+  bool failed() const { return failed_; }
+  /// Frames booked.
+  std::size_t frames() const { return frames_; }
+  /// CPU time of the last frame [ms].
+  double last_frame_ms() const { return frame_ms_.empty() ? 0.0 : frame_ms_.back(); }
+
+  /// Scores the estimate up to the failure (or the end) against the ground truth.
+  void evaluate();
+
+  /// frames.csv.
+  void write_frames_csv(const std::string& path) const;
+  /// summary.json; `map` figures and timing of the whole run come from the caller.
+  void write_summary_json(const std::string& path, const std::string& mode,
+                          const std::string& source, double wall_s, std::size_t map_voxels,
+                          std::size_t map_planes, std::size_t map_points) const;
+  /// The figures on stdout.
+  void print(const std::string& mode, const std::string& source, const std::string& out,
+             bool simulated, double wall_s) const;
+
+ private:
+  void check_failure(const LioFrameResult& r, const FrameRow& row);
+  void fail(double t, const std::string& why);
+
+  const GroundTruth& truth_;
+  FailureCriterion criterion_;
+  StampedTrajectory estimate_;
+  std::vector<FrameRow> rows_;
+  std::vector<double> frame_ms_, prop_ms_, prep_ms_, upd_ms_, map_ms_, matched_, iters_;
+  std::size_t frames_ = 0, n_ok_ = 0, n_no_update_ = 0, n_init_ = 0, imu_rejected_ = 0,
+              imu_gaps_ = 0, n_lost_ = 0, n_degraded_ = 0, n_tracking_ = 0, n_map_written_ = 0;
+  std::vector<std::size_t> by_reason_ = std::vector<std::size_t>(16, 0);
+  int consecutive_lost_ = 0, consecutive_solver_ = 0, times_lost_ = 0;
+  bool was_lost_ = false;
+  bool failed_ = false;
+  std::string failure_reason_;
+  double failure_t_ = std::numeric_limits<double>::quiet_NaN();
+  double lio_ms_total_ = 0.0, first_t_ = std::numeric_limits<double>::quiet_NaN(), last_t_ = 0.0;
+  // Scores (evaluate()).
+  OdometryMetrics metrics_;
+  std::size_t scored_frames_ = 0, within_3sigma_ = 0, nees_in_bound_ = 0;
+  double nees_mean_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+}  // namespace fire_livwo::app

@@ -1,0 +1,100 @@
+// `fire_livwo run`'s data source (see run_source.hpp).
+#include "run_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <fire_livwo/io/calibration_io.hpp>
+#include <fire_livwo/io/csv_io.hpp>
+#include <fire_livwo/io/tum_io.hpp>
+#include <fire_livwo/sim/scenario.hpp>
+
+#include "command_registry.hpp"
+
+namespace fire_livwo::app {
+
+namespace fs = std::filesystem;
+
+void GroundTruth::finish() {
+  s_m.assign(poses.size(), 0.0);
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    s_m[i] = s_m[i - 1] + (poses[i].p_G_I - poses[i - 1].p_G_I).norm();
+  }
+}
+
+double GroundTruth::s_at(double t) const {
+  if (!available() || !(t >= poses.front().t) || !(t <= poses.back().t)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const auto hi = std::lower_bound(poses.begin(), poses.end(), t,
+                                   [](const StampedPose& p, double v) { return p.t < v; });
+  const auto i = static_cast<std::size_t>(hi - poses.begin());
+  if (i == 0) return 0.0;
+  const double a = (t - poses[i - 1].t) / (poses[i].t - poses[i - 1].t);
+  return (1.0 - a) * s_m[i - 1] + a * s_m[i];
+}
+
+double RunSource::progress(double data_t) const {
+  if (sim_) return sim_->progress();
+  return std::isfinite(duration_s) && duration_s > 0.0 ? data_t / duration_s
+                                                       : std::numeric_limits<double>::quiet_NaN();
+}
+
+RunSource RunSource::open(const std::string& scenario, const std::string& bag,
+                          const std::string& calib) {
+  RunSource src;
+  src.duration_s = std::numeric_limits<double>::quiet_NaN();
+  if (!scenario.empty()) {
+    Scenario sc;
+    try {
+      sc = resolve_scenario(scenario);
+    } catch (const std::exception& e) {
+      throw CommandError(std::string("--scenario ") + scenario + ": " + e.what(), 2);
+    }
+    SimulatorOptions so;
+    so.camera = false;  // the LiDAR-inertial modes use IMU + LiDAR only
+    so.radar = false;
+    so.wheel = false;
+    src.sim_ = std::make_unique<Simulator>(sc, so);
+    src.calibration = sc.calibration;
+    src.description = "scenario " + sc.name;
+    src.duration_s = src.sim_->duration();
+    constexpr double kGtRateHz = 100.0;
+    for (long k = 0;; ++k) {
+      const double t = static_cast<double>(k) / kGtRateHz;
+      if (t > src.duration_s) break;
+      const TrajectoryState x = src.sim_->trajectory().at(t);
+      src.truth.poses.push_back(StampedPose{t, x.p_G_I, Eigen::Quaterniond(x.R_G_I)});
+    }
+    for (const ControlPoint& c : src.sim_->control_points()) {
+      src.truth.control_points.push_back(ControlPointRef{c.id, c.t, c.p_G});
+    }
+  } else {
+    const fs::path bag_path(bag);
+    if (!fs::is_regular_file(bag_path)) throw CommandError("--bag " + bag + " does not exist", 2);
+    const fs::path calib_path =
+        calib.empty() ? bag_path.parent_path() / "calibration.yaml" : fs::path(calib);
+    if (!fs::is_regular_file(calib_path)) {
+      throw CommandError(
+          "calibration " + calib_path.string() + " does not exist (give --calib FILE.yaml)", 2);
+    }
+    src.calibration = load_calibration(calib_path.string());
+    src.bag_ = std::make_unique<BagReader>(bag_path.string());
+    src.description = "bag " + bag_path.string();
+    const fs::path gt_file = bag_path.parent_path() / "ground_truth.tum";
+    const fs::path cp_file = bag_path.parent_path() / "control_points.csv";
+    if (fs::is_regular_file(gt_file)) {
+      src.truth.poses = read_tum(gt_file.string());
+      if (fs::is_regular_file(cp_file)) {
+        src.truth.control_points = read_control_points(cp_file.string());
+      }
+      if (!src.truth.poses.empty()) src.duration_s = src.truth.poses.back().t;
+    }
+  }
+  src.truth.finish();
+  return src;
+}
+
+}  // namespace fire_livwo::app
