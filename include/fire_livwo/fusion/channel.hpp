@@ -75,11 +75,12 @@ struct ChannelReport {
   bool suppressed = false;                 ///< too few matches / too low a ratio: added nothing
   double noise_scale = 1.0;                ///< R inflation from the residuals (≥ 1)
   int dropped_directions = 0;              ///< degeneracy-aware update: directions projected out
-  /// The weakest direction of the channel's information (δθ·L, δp), unit.
+  /// The weakest rotation axis (body frame) and translation direction (G) of the channel's
+  /// information (degeneracy_projection.hpp), each unit.
   Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
-  double condition = 0.0;                  ///< λ_max / λ_min of the scaled information
-  /// Eigenvalues of the scaled (and debiased) information the projection decided on,
-  /// descending (1/m²).
+  double condition = 0.0;                  ///< λ_max / λ_min of the translation block
+  /// Eigenvalues of the (debiased) rotation and translation Schur complements the projection
+  /// decided on, each descending (1/rad², then 1/m²).
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   double range_m = 0.0;                    ///< characteristic range L of the scaling (m)
   double prepare_ms = 0.0;                 ///< CPU time of prepare() [ms]

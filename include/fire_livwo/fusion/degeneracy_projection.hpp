@@ -1,16 +1,22 @@
 #pragma once
 /// @file The degeneracy-aware update of a geometric channel (solution remapping, Zhang, Kaess &
-/// Singh, ICRA 2016; X-ICP, Tuna et al. 2023), in information form.
+/// Singh, ICRA 2016; X-ICP, Tuna et al. 2023), in information form and per direction.
 ///
 /// A geometric channel (LiDAR, radar point-to-plane) reduces its rows to a 6×6 pose block
-/// H = Σ JᵀJ, g = Σ Jᵀr over (δθ, δp). Rotation is put in metres at a characteristic range L,
-/// y = S x with S = diag(L·I₃, I₃), so that both halves have one unit: H_y = S⁻¹ H S⁻¹ = V Λ Vᵀ.
-/// Directions with λ ≥ max(λ_abs, λ_max / s_th) are kept; the rest are projected out:
-///   Π = V_k V_kᵀ (in y),  M = S Π S⁻¹,  H' = M H Mᵀ,  g' = M g,
-/// i.e. the Jacobian rows become J Mᵀ and carry nothing along the dropped directions, which keep
-/// the IMU-propagated uncertainty of the prior (so a later constraint, wheel NHC for instance, has
-/// an honest σ to shrink). The subspace is chosen once per frame, at the predicted state, so the
-/// iterations of one update solve one consistent problem.
+/// H = [H_rr H_rp; H_pr H_pp] over (δθ, δp). What the data says about translation with the
+/// rotation free, and about rotation with the translation free, are the Schur complements
+///   S_p = H_pp − H_pr H_rr⁺ H_rp = V_p Λ_p V_pᵀ,   S_r = H_rr − H_rp H_pp⁺ H_pr = V_r Λ_r V_rᵀ.
+/// Within each block the unit is one (1/m², 1/rad²), so directions with
+/// λ ≥ max(λ_abs, λ_max / s_th) are kept (λ_abs for rotation is λ_abs·L²: a rotation error of
+/// δθ moves points at the characteristic range L by L·δθ). The dropped translation directions
+/// d and rotation axes a are projected out of the rows exactly,
+///   P = blkdiag(I − Σ a aᵀ, I − Σ d dᵀ),   H' = P H P,   g' = P g,
+/// so a pure translation along d (a corridor's axis) receives no information at all — a 6-D
+/// eigenvector with a little rotation in it would leak the strong directions' information into
+/// the axis frame after frame. The dropped directions keep the IMU-propagated uncertainty of the
+/// prior (so a later constraint, wheel NHC for instance, has an honest σ to shrink). The subspace
+/// is chosen once per frame, at the predicted state, so the iterations of one update solve one
+/// consistent problem.
 
 #include <fire_livwo/core/detail/require.hpp>
 
@@ -35,11 +41,12 @@ struct DegeneracyAwareConfig {
   /// Aᵀ Σ_nn A / σ², A = [−R[ᴵp]×, I]. A smooth corridor's random normal tilts thus invent
   /// information along its axis; subtracting their expectation leaves the real constraint.
   bool debias_normal_noise = true;
-  /// s_th: directions whose eigenvalue is below λ_max / s_th are dropped (dimensionless).
+  /// s_th: directions whose eigenvalue is below λ_max / s_th of their block (translation or
+  /// rotation) are dropped (dimensionless).
   double max_eigenvalue_ratio = 1000.0;
-  /// λ_abs (1/m², in the scaled coordinates): directions with less information are dropped
-  /// whatever λ_max is (a frame constraining a direction worse than 1/√λ_abs metres; the
-  /// default drops what one frame pins down worse than 0.1 m).
+  /// λ_abs (1/m²): translation directions with less information are dropped whatever λ_max is
+  /// (one frame pins them down worse than 1/√λ_abs metres; default 0.1 m); rotation axes with
+  /// less than λ_abs·L² (1/rad²).
   double min_eigenvalue = 100.0;
 
   /// Throws std::invalid_argument naming the key and the value.
@@ -61,13 +68,27 @@ class DegeneracyProjection {
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   using Vector6 = Eigen::Matrix<double, 6, 1>;
 
+  /// Eigen-analysis of one Schur complement (translation or rotation).
+  struct Block {
+    Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();      ///< descending (1/m² or 1/rad²)
+    Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity(); ///< columns, same order
+    int dropped = 0;                                            ///< directions projected out
+    /// The weakest direction (unit, largest component positive).
+    Eigen::Vector3d weakest() const {
+      Eigen::Vector3d v = eigenvectors.col(2);
+      Eigen::Index i = 0;
+      v.cwiseAbs().maxCoeff(&i);
+      return v(i) < 0.0 ? Eigen::Vector3d(-v) : v;
+    }
+  };
+
   /// The identity projection (nothing dropped).
   DegeneracyProjection() = default;
 
-  /// Chooses the kept subspace from the pose information H (order δθ [rad], δp [m]) with the
-  /// rotation scaled by `range_m` (> 0; config.characteristic_range_m when that is set). With
-  /// `config.enabled` false, or a non-finite H, the projection is the identity (a non-finite H
-  /// is refused by the accumulator anyway).
+  /// Chooses the dropped directions from the pose information H (order δθ [rad], δp [m]);
+  /// `range_m` (> 0) is L when config.characteristic_range_m is 0. With `config.enabled` false,
+  /// or a non-finite H, the projection is the identity (the analysis is still reported when H
+  /// is finite).
   static DegeneracyProjection from_information(const Matrix6& H,
                                                const DegeneracyAwareConfig& config,
                                                double range_m = 10.0) {
@@ -75,73 +96,99 @@ class DegeneracyProjection {
     const double L = config.characteristic_range_m > 0.0 ? config.characteristic_range_m
                                                          : (range_m > 0.0 ? range_m : 10.0);
     p.range_m_ = L;
-    p.scale_ << L, L, L, 1.0, 1.0, 1.0;
     if (!H.allFinite()) return p;
-    const Vector6 s_inv = p.scale_.cwiseInverse();
-    Matrix6 H_y = s_inv.asDiagonal() * H * s_inv.asDiagonal();
-    H_y = 0.5 * (H_y + H_y.transpose());
-    const Eigen::SelfAdjointEigenSolver<Matrix6> es(H_y);
-    if (es.info() != Eigen::Success) return p;
-    for (int k = 0; k < 6; ++k) {  // descending
-      p.eigenvalues_(k) = es.eigenvalues()(5 - k);
-      p.eigenvectors_.col(k) = es.eigenvectors().col(5 - k);
-    }
+    const Matrix6 Hs = 0.5 * (H + H.transpose());
+    const Eigen::Matrix3d H_rr = Hs.topLeftCorner<3, 3>(), H_pp = Hs.bottomRightCorner<3, 3>();
+    const Eigen::Matrix3d H_rp = Hs.topRightCorner<3, 3>();
+    const Eigen::Matrix3d S_p = H_pp - H_rp.transpose() * pseudo_inverse(H_rr) * H_rp;
+    const Eigen::Matrix3d S_r = H_rr - H_rp * pseudo_inverse(H_pp) * H_rp.transpose();
+    p.translation_ = analyse(S_p);
+    p.rotation_ = analyse(S_r);
     p.analysed_ = true;
     if (!config.enabled) return p;
-    const double l_max = std::max(p.eigenvalues_(0), 0.0);
-    const double keep_from = std::max(config.min_eigenvalue, l_max / config.max_eigenvalue_ratio);
-    Matrix6 Pi = Matrix6::Zero();
-    p.kept_ = 0;
-    for (int k = 0; k < 6; ++k) {
-      if (p.eigenvalues_(k) >= keep_from && p.eigenvalues_(k) > 0.0) {
-        Pi.noalias() += p.eigenvectors_.col(k) * p.eigenvectors_.col(k).transpose();
-        ++p.kept_;
-      }
-    }
-    p.M_ = p.scale_.asDiagonal() * Pi * s_inv.asDiagonal();
+    const Eigen::Matrix3d P_p = keep(p.translation_, config.min_eigenvalue, config);
+    const Eigen::Matrix3d P_r = keep(p.rotation_, config.min_eigenvalue * L * L, config);
+    if (p.translation_.dropped + p.rotation_.dropped == 0) return p;
+    p.P_.setZero();
+    p.P_.topLeftCorner<3, 3>() = P_r;
+    p.P_.bottomRightCorner<3, 3>() = P_p;
+    p.identity_ = false;
     return p;
   }
 
-  /// H' = M H Mᵀ.
+  /// H' = P H P.
   Matrix6 project_information(const Matrix6& H) const {
-    return kept_ == 6 ? H : Matrix6(M_ * H * M_.transpose());
+    return identity_ ? H : Matrix6(P_ * H * P_);
   }
-  /// g' = M g.
-  Vector6 project_gradient(const Vector6& g) const { return kept_ == 6 ? g : Vector6(M_ * g); }
+  /// g' = P g.
+  Vector6 project_gradient(const Vector6& g) const { return identity_ ? g : Vector6(P_ * g); }
 
+  /// Directions dropped (translation + rotation).
+  int dropped() const { return translation_.dropped + rotation_.dropped; }
   /// Directions kept (6: nothing dropped).
-  int kept() const { return kept_; }
-  /// Directions dropped.
-  int dropped() const { return 6 - kept_; }
+  int kept() const { return 6 - dropped(); }
   /// True when at least one direction was dropped.
-  bool degenerate() const { return kept_ < 6; }
-  /// Eigenvalues of the scaled information, descending (1/m²; zero when not analysed).
-  const Vector6& eigenvalues() const { return eigenvalues_; }
-  /// The weakest direction (scaled coordinates: rotation part × L, translation part in m),
-  /// unit, sign-normalised so that its largest component is positive.
+  bool degenerate() const { return dropped() > 0; }
+  /// Translation analysis (S_p, frame G).
+  const Block& translation() const { return translation_; }
+  /// Rotation analysis (S_r, body frame).
+  const Block& rotation() const { return rotation_; }
+  /// (weakest rotation axis, weakest translation direction), each unit.
   Vector6 weakest_direction() const {
-    Vector6 v = eigenvectors_.col(5);
-    Eigen::Index i = 0;
-    v.cwiseAbs().maxCoeff(&i);
-    return v(i) < 0.0 ? Vector6(-v) : v;
+    Vector6 v;
+    v << rotation_.weakest(), translation_.weakest();
+    return v;
   }
-  /// λ_max / λ_min of the scaled information (+∞ without information).
+  /// λ_max / λ_min of the translation block (+∞ without information).
   double condition() const {
-    const double lmin = std::max(eigenvalues_(5), 0.0);
-    return lmin > 0.0 ? eigenvalues_(0) / lmin : std::numeric_limits<double>::infinity();
+    const double lmin = std::max(translation_.eigenvalues(2), 0.0);
+    return lmin > 0.0 ? translation_.eigenvalues(0) / lmin
+                      : std::numeric_limits<double>::infinity();
   }
-  /// The projector M (identity when nothing is dropped).
-  const Matrix6& projector() const { return M_; }
+  /// The projector P (identity when nothing is dropped).
+  const Matrix6& projector() const { return P_; }
   /// The characteristic range L used (m).
   double range_m() const { return range_m_; }
+  /// True when H was finite and analysed.
+  bool analysed() const { return analysed_; }
 
  private:
-  Vector6 scale_ = Vector6::Ones();
+  static Eigen::Matrix3d pseudo_inverse(const Eigen::Matrix3d& A) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
+    const double tol = 1e-12 * std::max(es.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+    Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (es.eigenvalues()(k) > tol) inv(k) = 1.0 / es.eigenvalues()(k);
+    }
+    return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+  }
+  static Block analyse(const Eigen::Matrix3d& S) {
+    Block b;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (S + S.transpose()));
+    for (int k = 0; k < 3; ++k) {  // descending
+      b.eigenvalues(k) = es.eigenvalues()(2 - k);
+      b.eigenvectors.col(k) = es.eigenvectors().col(2 - k);
+    }
+    return b;
+  }
+  static Eigen::Matrix3d keep(Block& b, double lambda_abs, const DegeneracyAwareConfig& config) {
+    const double l_max = std::max(b.eigenvalues(0), 0.0);
+    const double keep_from = std::max(lambda_abs, l_max / config.max_eigenvalue_ratio);
+    Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+    b.dropped = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (!(b.eigenvalues(k) >= keep_from && b.eigenvalues(k) > 0.0)) {
+        P -= b.eigenvectors.col(k) * b.eigenvectors.col(k).transpose();
+        ++b.dropped;
+      }
+    }
+    return P;
+  }
+
+  Block translation_, rotation_;
+  Matrix6 P_ = Matrix6::Identity();
   double range_m_ = 0.0;
-  Vector6 eigenvalues_ = Vector6::Zero();
-  Matrix6 eigenvectors_ = Matrix6::Identity();
-  Matrix6 M_ = Matrix6::Identity();
-  int kept_ = 6;
+  bool identity_ = true;
   bool analysed_ = false;
 };
 

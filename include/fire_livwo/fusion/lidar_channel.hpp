@@ -104,7 +104,7 @@ class LidarChannel {
     report.dropped_directions = projection_.dropped();
     report.weakest_direction = projection_.weakest_direction();
     report.condition = projection_.condition();
-    report.eigenvalues = projection_.eigenvalues();
+    report.eigenvalues << projection_.rotation().eigenvalues, projection_.translation().eigenvalues;
     report.range_m = projection_.range_m();
     return true;
   }
