@@ -12,7 +12,8 @@ endif()
 option(FIRE_LIVWO_BUILD_TESTS "Build the unit tests" ${FIRE_LIVWO_TOP_LEVEL})
 option(FIRE_LIVWO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${FIRE_LIVWO_TOP_LEVEL})
 option(FIRE_LIVWO_BUILD_EXAMPLES "Build the examples" ${FIRE_LIVWO_TOP_LEVEL})
-option(FIRE_LIVWO_BUILD_TESTING_HELPERS "Build and install fire_livwo::testing (needs Ceres and GTest)" ON)
+option(FIRE_LIVWO_BUILD_TESTING_HELPERS "Build and install fire_livwo::testing (needs Ceres and GTest)"
+       ${FIRE_LIVWO_TOP_LEVEL})
 option(FIRE_LIVWO_WERROR "Treat warnings on fire_livwo's own targets as errors" OFF)
 set(FIRE_LIVWO_DISABLE_MODULES "" CACHE STRING
     "Modules under src/ not to build, e.g. 'sim;io' (core, factors and testing are always built)")
@@ -39,6 +40,10 @@ fire_livwo_add_module(core HEADER_ONLY DEPENDS Eigen3::Eigen PACKAGES "Eigen3 3.
 # factors: residual factors for the filter (header-only; heavier types stay out of core).
 fire_livwo_add_module(factors HEADER_ONLY DEPENDS fire_livwo::core)
 
+if(FIRE_LIVWO_BUILD_TESTS AND NOT FIRE_LIVWO_BUILD_TESTING_HELPERS)
+  message(FATAL_ERROR "fire_livwo: FIRE_LIVWO_BUILD_TESTS=ON needs FIRE_LIVWO_BUILD_TESTING_HELPERS=ON "
+                      "(the core and factor tests use fire_livwo::testing)")
+endif()
 if(FIRE_LIVWO_BUILD_TESTING_HELPERS)
   find_package(Ceres 2.0 REQUIRED)
   find_package(GTest REQUIRED)
