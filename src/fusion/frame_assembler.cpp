@@ -46,32 +46,45 @@ void FrameAssembler::add(LidarScan&& scan) {
   scans_.push_back(std::move(p));
 }
 
-void FrameAssembler::add(Measurement&& m) {
-  if (auto* imu = std::get_if<ImuSample>(&m)) {
-    add(*imu);
-  } else if (auto* scan = std::get_if<LidarScan>(&m)) {
-    add(std::move(*scan));
-  } else {
-    ++stats_.other;
-    seen(stamp_of(m));
+template <typename T>
+void FrameAssembler::accept(detail::SensorQueue<T>& q, T&& x, std::size_t& accepted,
+                            std::size_t& late, std::size_t& dropped) {
+  if (!std::isfinite(x.t) || x.t < q.last_t) {
+    ++dropped;
+    return;
   }
+  q.last_t = x.t;
+  ++accepted;
+  if (x.t <= last_end_) ++late;  // its frame has left: the next one takes it
+  seen(x.t);
+  q.waiting.push_back(std::move(x));
 }
 
-bool FrameAssembler::next(LioFrame& out) {
-  if (scans_.empty()) return false;
-  Pending& front = scans_.front();
-  const double t_end = front.t_end;
-  const bool covered = newest_imu_ >= t_end;
-  // A scan with a non-finite stamp can never be covered: release it at once (the odometry
-  // reports it).
-  const bool stale = !std::isfinite(t_end) || newest_stamp_ - t_end > max_wait_s_;
-  if (!covered && !finished_ && !stale) return false;
+void FrameAssembler::add(const RadarScan& scan) { add(RadarScan(scan)); }
 
-  out.scan = std::move(front.scan);
-  out.t_end = t_end;
+void FrameAssembler::add(RadarScan&& scan) {
+  accept(radar_, std::move(scan), stats_.radar_scans, stats_.late_radar_scans,
+         stats_.dropped_radar_scans);
+}
+
+void FrameAssembler::add(const Image& image) { add(Image(image)); }
+
+void FrameAssembler::add(Image&& image) {
+  accept(images_, std::move(image), stats_.images, stats_.late_images, stats_.dropped_images);
+}
+
+void FrameAssembler::add(const WheelTwist& twist) {
+  accept(wheel_, WheelTwist(twist), stats_.wheel_twists, stats_.late_wheel_twists,
+         stats_.dropped_wheel_twists);
+}
+
+void FrameAssembler::add(Measurement&& m) {
+  std::visit([this](auto& x) { add(std::move(x)); }, m);
+}
+
+void FrameAssembler::take_imu(double t_end, bool covered, Frame& out) {
   out.imu.clear();
-  out.imu_covers_end = covered && std::isfinite(t_end);
-  if (out.imu_covers_end) {
+  if (covered) {
     // Every sample up to and including the first one at or after t_end (arrival order).
     while (!imu_.empty()) {
       const ImuSample s = imu_.front();
@@ -84,8 +97,46 @@ bool FrameAssembler::next(LioFrame& out) {
       out.imu.push_back(imu_.front());
       imu_.pop_front();
     }
-    ++stats_.uncovered;
   }
+}
+
+template <typename T>
+void FrameAssembler::take(detail::SensorQueue<T>& q, double t_begin, double t_end,
+                          std::vector<T>& out) {
+  out.clear();
+  const bool first = !std::isfinite(last_end_);  // no earlier frame: nothing before t_begin
+  while (!q.waiting.empty() && q.waiting.front().t <= t_end) {
+    if (first && !(q.waiting.front().t > t_begin)) {
+      ++stats_.before_first_frame;
+    } else {
+      out.push_back(std::move(q.waiting.front()));
+    }
+    q.waiting.pop_front();
+  }
+}
+
+bool FrameAssembler::next(Frame& out) {
+  if (scans_.empty()) return false;
+  Pending& front = scans_.front();
+  const double t_end = front.t_end;
+  const bool covered = newest_imu_ >= t_end;
+  // A scan with a non-finite stamp can never be covered: release it at once (the odometry
+  // reports it).
+  const bool stale = !std::isfinite(t_end) || newest_stamp_ - t_end > max_wait_s_;
+  if (!covered && !finished_ && !stale) return false;
+
+  out.scan = std::move(front.scan);
+  out.t_end = t_end;
+  out.t_begin = std::isfinite(last_end_) ? last_end_ : out.scan.t;
+  out.imu_covers_end = covered && std::isfinite(t_end);
+  take_imu(t_end, out.imu_covers_end, out);
+  if (!out.imu_covers_end) ++stats_.uncovered;
+  // Comparisons with a NaN t_end are false: such a frame takes no radar, image or wheel data.
+  take(radar_, out.t_begin, t_end, out.radar);
+  take(images_, out.t_begin, t_end, out.images);
+  take(wheel_, out.t_begin, t_end, out.wheel);
+  if (std::isfinite(t_end) && !wheel_.waiting.empty()) out.wheel.push_back(wheel_.waiting.front());
+  if (std::isfinite(t_end)) last_end_ = std::max(last_end_, t_end);
   scans_.pop_front();
   ++stats_.frames;
   return true;
