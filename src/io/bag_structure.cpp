@@ -1,0 +1,241 @@
+// The structural check of a ROS bag (see bag_structure.hpp).
+#include "bag_structure.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fire_livwo::io_detail {
+namespace {
+
+// librosbag-storage trusts the lengths and offsets in a bag: a damaged index or message record
+// makes it read outside its buffers. This pass checks every record it will touch (file header,
+// connections, chunk infos, chunk headers, index records and, in uncompressed chunks, every
+// message record's lengths) with bounds-checked reads.
+
+/// Random access to a file with bounds checks.
+class CheckedFile {
+ public:
+  explicit CheckedFile(const std::string& path) : in_(path, std::ios::binary) {
+    if (in_) {
+      in_.seekg(0, std::ios::end);
+      size_ = static_cast<std::uint64_t>(in_.tellg());
+    }
+  }
+  [[nodiscard]] bool ok() const { return static_cast<bool>(in_); }
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+  bool read(std::uint64_t pos, void* dst, std::size_t n) {
+    if (pos > size_ || n > size_ - pos) return false;
+    in_.clear();
+    in_.seekg(static_cast<std::streamoff>(pos));
+    in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
+    return static_cast<std::size_t>(in_.gcount()) == n;
+  }
+
+ private:
+  std::ifstream in_;
+  std::uint64_t size_ = 0;
+};
+
+/// A record: header fields and where its data lies.
+struct Record {
+  std::map<std::string, std::string> fields;
+  std::uint64_t data_pos = 0;
+  std::uint32_t data_len = 0;
+  std::uint64_t end = 0;  // first byte after the record
+
+  [[nodiscard]] bool has(const std::string& k, std::size_t bytes) const {
+    const auto it = fields.find(k);
+    return it != fields.end() && it->second.size() == bytes;
+  }
+  template <typename T>
+  [[nodiscard]] T get(const std::string& k) const {
+    T v{};
+    std::memcpy(&v, fields.at(k).data(), sizeof(T));
+    return v;
+  }
+  [[nodiscard]] int op() const {
+    return has("op", 1) ? static_cast<unsigned char>(fields.at("op")[0]) : -1;
+  }
+};
+
+/// Parses a ROS header block (4-byte length + "name=value", repeated).
+std::string parse_fields(const std::string& block, std::map<std::string, std::string>* fields) {
+  for (std::size_t i = 0; i < block.size();) {
+    std::uint32_t len = 0;
+    if (block.size() - i < 4) return "header field truncated";
+    std::memcpy(&len, block.data() + i, 4);
+    i += 4;
+    if (len > block.size() - i) return "header field length beyond the header";
+    const std::string field = block.substr(i, len);
+    i += len;
+    const auto eq = field.find('=');
+    if (eq == std::string::npos) return "header field without '='";
+    if (fields) (*fields)[field.substr(0, eq)] = field.substr(eq + 1);
+  }
+  return "";
+}
+
+/// Reads the record at `pos`, which must end by `limit`. Returns "" or the reason it is bad.
+std::string read_record(CheckedFile& f, std::uint64_t pos, std::uint64_t limit, Record& r,
+                        bool want_fields = true) {
+  std::uint32_t header_len = 0;
+  if (limit > f.size()) limit = f.size();
+  if (pos > limit || limit - pos < 8 || !f.read(pos, &header_len, 4))
+    return "record beyond the end";
+  if (header_len > limit - pos - 8) return "record header length beyond the end";
+  std::string header(header_len, '\0');
+  if (!f.read(pos + 4, header.data(), header_len)) return "record header unreadable";
+  r.fields.clear();
+  const std::string why = parse_fields(header, want_fields ? &r.fields : nullptr);
+  if (!why.empty()) return why;
+  if (!f.read(pos + 4 + header_len, &r.data_len, 4)) return "record data length unreadable";
+  r.data_pos = pos + 8 + header_len;
+  if (r.data_len > limit - r.data_pos) return "record data beyond the end";
+  r.end = r.data_pos + r.data_len;
+  return "";
+}
+
+/// Checks the message record at `offset` of an uncompressed chunk held in memory.
+std::string check_message_record(const std::string& chunk, std::uint32_t offset) {
+  std::uint32_t header_len = 0, data_len = 0;
+  const std::size_t room = chunk.size() - offset;  // caller: offset + 8 <= chunk.size()
+  std::memcpy(&header_len, chunk.data() + offset, 4);
+  if (header_len > room - 8) return "record header length beyond the chunk";
+  std::map<std::string, std::string> fields;
+  const std::string why = parse_fields(chunk.substr(offset + 4, header_len), &fields);
+  if (!why.empty()) return why;
+  const auto op = fields.find("op");
+  if (op == fields.end() || op->second.size() != 1 || op->second[0] != 0x02 ||
+      fields["conn"].size() != 4 || fields["time"].size() != 8) {
+    return "not a message record";
+  }
+  std::memcpy(&data_len, chunk.data() + offset + 4 + header_len, 4);
+  if (data_len > room - 8 - header_len) return "record data beyond the chunk";
+  return "";
+}
+
+}  // namespace
+
+/// Checks a bag's structure. @throws std::runtime_error (naming the path) when librosbag-storage
+/// could not read it safely; returns the individually damaged messages.
+DamagedMessages check_bag_structure(const std::string& path) {
+  const auto fail = [&](const std::string& why) -> std::runtime_error {
+    return std::runtime_error("ROS bag '" + path + "' cannot be opened: " + why);
+  };
+  CheckedFile f(path);
+  if (!f.ok()) throw fail("the file cannot be read");
+  char magic[13];
+  if (!f.read(0, magic, 13) || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0) {
+    throw fail("not a ROS bag of format 2.0");
+  }
+  Record head;
+  std::string why = read_record(f, 13, f.size(), head);
+  if (!why.empty() || head.op() != 0x03 || !head.has("index_pos", 8) ||
+      !head.has("conn_count", 4) || !head.has("chunk_count", 4)) {
+    throw fail("damaged file header" + (why.empty() ? "" : ": " + why));
+  }
+  const auto index_pos = head.get<std::uint64_t>("index_pos");
+  const auto conn_count = head.get<std::uint32_t>("conn_count");
+  const auto chunk_count = head.get<std::uint32_t>("chunk_count");
+  if (index_pos == 0 || index_pos >= f.size()) {
+    throw fail(
+        "the index is missing (truncated or unfinished bag; `rosbag reindex` may repair it)");
+  }
+  std::map<std::uint32_t, std::string> topics;
+  std::uint64_t pos = index_pos;
+  for (std::uint32_t i = 0; i < conn_count; ++i) {
+    Record c;
+    why = read_record(f, pos, f.size(), c);
+    if (!why.empty() || c.op() != 0x07 || !c.has("conn", 4) || !c.fields.count("topic")) {
+      throw fail("damaged connection record " + std::to_string(i) +
+                 (why.empty() ? "" : ": " + why));
+    }
+    std::string conn_header(c.data_len, '\0');  // the connection header: fields too
+    if (!f.read(c.data_pos, conn_header.data(), c.data_len) ||
+        !parse_fields(conn_header, nullptr).empty()) {
+      throw fail("damaged connection header " + std::to_string(i));
+    }
+    topics[c.get<std::uint32_t>("conn")] = c.fields.at("topic");
+    pos = c.end;
+  }
+  struct ChunkRef {
+    std::uint64_t pos;
+    std::uint32_t connections;
+  };
+  std::vector<ChunkRef> chunks;
+  for (std::uint32_t i = 0; i < chunk_count; ++i) {
+    Record ci;
+    why = read_record(f, pos, f.size(), ci);
+    if (!why.empty() || ci.op() != 0x06 || !ci.has("chunk_pos", 8) || !ci.has("count", 4) ||
+        !ci.has("ver", 4) || ci.get<std::uint32_t>("ver") != 1 ||
+        ci.data_len != 8ull * ci.get<std::uint32_t>("count")) {
+      throw fail("damaged chunk info record " + std::to_string(i) +
+                 (why.empty() ? "" : ": " + why));
+    }
+    chunks.push_back({ci.get<std::uint64_t>("chunk_pos"), ci.get<std::uint32_t>("count")});
+    pos = ci.end;
+  }
+  DamagedMessages damaged;
+  for (std::size_t k = 0; k < chunks.size(); ++k) {
+    const std::string where =
+        "chunk " + std::to_string(k) + " at byte " + std::to_string(chunks[k].pos);
+    Record chunk;
+    why = read_record(f, chunks[k].pos, index_pos, chunk);
+    if (!why.empty() || chunk.op() != 0x05 || !chunk.has("size", 4) ||
+        !chunk.fields.count("compression")) {
+      throw fail("damaged " + where + (why.empty() ? "" : ": " + why));
+    }
+    const std::string compression = chunk.fields.at("compression");
+    const auto size = chunk.get<std::uint32_t>("size");  // uncompressed
+    const bool plain = compression == "none";
+    if (plain && size != chunk.data_len) {
+      throw fail(where + ": size " + std::to_string(size) + " ≠ data length " +
+                 std::to_string(chunk.data_len));
+    }
+    if (!plain && compression != "bz2" && compression != "lz4") {
+      throw fail(where + ": unknown compression '" + compression + "'");
+    }
+    pos = chunk.end;
+    std::string data;  // an uncompressed chunk, read once: its message records are checked here
+    if (plain) {
+      data.resize(chunk.data_len);
+      if (!f.read(chunk.data_pos, data.data(), data.size())) throw fail(where + " unreadable");
+    }
+    for (std::uint32_t c = 0; c < chunks[k].connections; ++c) {
+      Record ix;
+      why = read_record(f, pos, index_pos, ix);
+      if (!why.empty() || ix.op() != 0x04 || !ix.has("ver", 4) ||
+          ix.get<std::uint32_t>("ver") != 1 || !ix.has("conn", 4) || !ix.has("count", 4) ||
+          ix.data_len != 12ull * ix.get<std::uint32_t>("count") ||
+          !topics.count(ix.get<std::uint32_t>("conn"))) {
+        throw fail("damaged index record after " + where + (why.empty() ? "" : ": " + why));
+      }
+      const std::string& topic = topics.at(ix.get<std::uint32_t>("conn"));
+      std::vector<std::uint8_t> entries(ix.data_len);
+      if (!f.read(ix.data_pos, entries.data(), entries.size())) throw fail("index unreadable");
+      for (std::size_t e = 0; e < entries.size(); e += 12) {
+        std::uint32_t sec, nsec, offset;
+        std::memcpy(&sec, entries.data() + e, 4);
+        std::memcpy(&nsec, entries.data() + e + 4, 4);
+        std::memcpy(&offset, entries.data() + e + 8, 4);
+        const long long key = static_cast<long long>(sec) * 1000000000LL + nsec;
+        std::string bad;
+        if (offset >= size || size - offset < 8) {
+          bad = "its index entry points outside " + where;
+        } else if (plain) {
+          bad = check_message_record(data, offset);
+          if (!bad.empty()) bad = "damaged message record in " + where + ": " + bad;
+        }
+        if (!bad.empty()) damaged.emplace(std::make_pair(topic, key), bad);
+      }
+      pos = ix.end;
+    }
+  }
+  return damaged;
+}
+
+}  // namespace fire_livwo::io_detail
