@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -159,6 +160,34 @@ FieldReader find_field(const sensor_msgs::PointCloud2& c,
   return {};
 }
 
+/// The coordinate fields of a cloud.
+struct XyzFields {
+  FieldReader x, y, z;
+  [[nodiscard]] Eigen::Vector3f at(const std::uint8_t* point, bool swap) const {
+    return Eigen::Vector3f(x.as_float(point, swap), y.as_float(point, swap),
+                           z.as_float(point, swap));
+  }
+};
+
+/// Checks a cloud's geometry and finds x, y, z; false with the reason in `why`.
+bool open_cloud(const sensor_msgs::PointCloud2& c, XyzFields& xyz, std::string& why) {
+  why = check_cloud(c);
+  if (!why.empty()) return false;
+  xyz = XyzFields{find_field(c, {"x"}), find_field(c, {"y"}), find_field(c, {"z"})};
+  if (!xyz.x.present() || !xyz.y.present() || !xyz.z.present()) {
+    why = "the cloud lacks one of the fields x, y, z";
+    return false;
+  }
+  return true;
+}
+
+/// Empties `points` and reserves room for the cloud's points.
+template <typename Point>
+void start_points(const sensor_msgs::PointCloud2& c, std::vector<Point>& points) {
+  points.clear();
+  points.reserve(static_cast<std::size_t>(c.width) * c.height);
+}
+
 /// Visits every point of a checked cloud (row by row, honouring row_step padding).
 template <typename Fn>
 void for_each_point(const sensor_msgs::PointCloud2& c, Fn fn) {
@@ -177,20 +206,46 @@ void put_u16(std::uint8_t* p, std::uint16_t v) { std::memcpy(p, &v, 2); }
 constexpr std::uint32_t kLidarStep = 22;  // x y z intensity (f32) ring (u16) time (f32)
 constexpr std::uint32_t kRadarStep = 20;  // x y z doppler power (f32)
 
-// An unordered (height 1), little-endian cloud of `count` points of `step` bytes, data sized.
+/// x, y, z (float32 at offsets 0, 4, 8) followed by `more`: the head of both clouds' layouts.
+std::vector<PointField> xyz_and(std::initializer_list<PointField> more) {
+  std::vector<PointField> fields = {make_field("x", 0, PointField::FLOAT32),
+                                    make_field("y", 4, PointField::FLOAT32),
+                                    make_field("z", 8, PointField::FLOAT32)};
+  fields.insert(fields.end(), more);
+  return fields;
+}
+
+/// Writes x, y, z at offsets 0, 4, 8; returns whether they are finite.
+bool put_xyz(std::uint8_t* p, const Eigen::Vector3f& v) {
+  put_f32(p + 0, v.x());
+  put_f32(p + 4, v.y());
+  put_f32(p + 8, v.z());
+  return v.allFinite();
+}
+
+/// An unordered (height 1), little-endian cloud of `points`, each written by `put(bytes, point)`
+/// into `step` bytes; `put` returns whether the point's coordinates are finite (is_dense).
+template <typename Point, typename Put>
 sensor_msgs::PointCloud2 cloud_message(double t, const char* sensor, const char* frame_id,
                                        std::vector<PointField> fields, std::uint32_t step,
-                                       std::size_t count) {
+                                       const std::vector<Point>& points, Put put) {
   sensor_msgs::PointCloud2 msg;
   msg.header.stamp = to_ros_time(t, sensor);
   msg.header.frame_id = frame_id;
   msg.height = 1;
-  msg.width = static_cast<std::uint32_t>(count);
+  msg.width = static_cast<std::uint32_t>(points.size());
   msg.fields = std::move(fields);
   msg.is_bigendian = false;
   msg.point_step = step;
   msg.row_step = step * msg.width;
   msg.data.resize(static_cast<std::size_t>(msg.row_step));
+  bool dense = true;
+  std::uint8_t* p = msg.data.data();
+  for (const Point& q : points) {
+    dense = put(p, q) && dense;
+    p += step;
+  }
+  msg.is_dense = dense;
   return msg;
 }
 
@@ -223,54 +278,39 @@ std::string exposure_topic(const std::string& camera_topic) {
   return ns + "/exposure";
 }
 
+const std::string& topic_of(const BagTopics& topics, SensorKind kind) {
+  const std::string* names[] = {&topics.imu, &topics.lidar, &topics.radar, &topics.camera,
+                                &topics.wheel};
+  return *names[static_cast<int>(kind)];
+}
+
 // ---- measurement -> message -------------------------------------------------------------------
 
-sensor_msgs::PointCloud2 lidar_message(const LidarScan& scan) {
-  sensor_msgs::PointCloud2 msg = cloud_message(
-      scan.t, "LiDAR", "lidar",
-      {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
-       make_field("z", 8, PointField::FLOAT32), make_field("intensity", 12, PointField::FLOAT32),
-       make_field("ring", 16, PointField::UINT16), make_field("time", 18, PointField::FLOAT32)},
-      kLidarStep, scan.points.size());
-  bool dense = true;
-  std::uint8_t* p = msg.data.data();
-  for (const LidarPoint& q : scan.points) {
-    put_f32(p + 0, q.p_L.x());
-    put_f32(p + 4, q.p_L.y());
-    put_f32(p + 8, q.p_L.z());
-    put_f32(p + 12, q.intensity);
-    put_u16(p + 16, q.ring);
-    put_f32(p + 18, q.time_offset);
-    dense = dense && q.p_L.allFinite();
-    p += kLidarStep;
-  }
-  msg.is_dense = dense;
-  return msg;
+sensor_msgs::PointCloud2 to_message(const LidarScan& scan) {
+  return cloud_message(scan.t, "LiDAR", "lidar",
+                       xyz_and({make_field("intensity", 12, PointField::FLOAT32),
+                                make_field("ring", 16, PointField::UINT16),
+                                make_field("time", 18, PointField::FLOAT32)}),
+                       kLidarStep, scan.points, [](std::uint8_t* p, const LidarPoint& q) {
+                         put_f32(p + 12, q.intensity);
+                         put_u16(p + 16, q.ring);
+                         put_f32(p + 18, q.time_offset);
+                         return put_xyz(p, q.p_L);
+                       });
 }
 
-sensor_msgs::PointCloud2 radar_message(const RadarScan& scan) {
-  sensor_msgs::PointCloud2 msg = cloud_message(
-      scan.t, "radar", "radar",
-      {make_field("x", 0, PointField::FLOAT32), make_field("y", 4, PointField::FLOAT32),
-       make_field("z", 8, PointField::FLOAT32), make_field("doppler", 12, PointField::FLOAT32),
-       make_field("power", 16, PointField::FLOAT32)},
-      kRadarStep, scan.points.size());
-  bool dense = true;
-  std::uint8_t* p = msg.data.data();
-  for (const RadarPoint& q : scan.points) {
-    put_f32(p + 0, q.p_R.x());
-    put_f32(p + 4, q.p_R.y());
-    put_f32(p + 8, q.p_R.z());
-    put_f32(p + 12, q.doppler);
-    put_f32(p + 16, q.power);
-    dense = dense && q.p_R.allFinite();
-    p += kRadarStep;
-  }
-  msg.is_dense = dense;
-  return msg;
+sensor_msgs::PointCloud2 to_message(const RadarScan& scan) {
+  return cloud_message(scan.t, "radar", "radar",
+                       xyz_and({make_field("doppler", 12, PointField::FLOAT32),
+                                make_field("power", 16, PointField::FLOAT32)}),
+                       kRadarStep, scan.points, [](std::uint8_t* p, const RadarPoint& q) {
+                         put_f32(p + 12, q.doppler);
+                         put_f32(p + 16, q.power);
+                         return put_xyz(p, q.p_R);
+                       });
 }
 
-sensor_msgs::Imu imu_message(const ImuSample& s) {
+sensor_msgs::Imu to_message(const ImuSample& s) {
   sensor_msgs::Imu msg;
   msg.header.stamp = to_ros_time(s.t, "IMU");
   msg.header.frame_id = "imu";
@@ -285,7 +325,7 @@ sensor_msgs::Imu imu_message(const ImuSample& s) {
   return msg;
 }
 
-sensor_msgs::Image image_message(const Image& img) {
+sensor_msgs::Image to_message(const Image& img) {
   if (!img.valid()) {
     throw std::runtime_error("BagWriter: image at " + format_double(img.t) + " s has " +
                              std::to_string(img.data.size()) + " bytes for " +
@@ -303,7 +343,7 @@ sensor_msgs::Image image_message(const Image& img) {
   return msg;
 }
 
-nav_msgs::Odometry wheel_message(const WheelTwist& w) {
+nav_msgs::Odometry to_message(const WheelTwist& w) {
   nav_msgs::Odometry msg;
   msg.header.stamp = to_ros_time(w.t, "wheel");
   msg.header.frame_id = "odom";
@@ -374,13 +414,9 @@ ImuSample decode_imu(const sensor_msgs::Imu& msg) {
 }
 
 bool decode_lidar(const sensor_msgs::PointCloud2& c, LidarScan& scan, std::string& why) {
-  why = check_cloud(c);
-  if (!why.empty()) return false;
-  const FieldReader fx = find_field(c, {"x"}), fy = find_field(c, {"y"}), fz = find_field(c, {"z"});
-  if (!fx.present() || !fy.present() || !fz.present()) {
-    why = "the cloud lacks one of the fields x, y, z";
-    return false;
-  }
+  XyzFields xyz;
+  if (!open_cloud(c, xyz, why)) return false;
+  const FieldReader &fx = xyz.x, &fy = xyz.y, &fz = xyz.z;
   const FieldReader fi = find_field(c, {"intensity", "reflectivity"});
   const FieldReader fr = find_field(c, {"ring", "line"});
   // Time offset since the header stamp: Velodyne `time` [s]; Ouster `t` and Livox `offset_time`
@@ -402,15 +438,14 @@ bool decode_lidar(const sensor_msgs::PointCloud2& c, LidarScan& scan, std::strin
   const bool fast = !swap && fx.datatype == PointField::FLOAT32 &&
                     fy.datatype == PointField::FLOAT32 && fz.datatype == PointField::FLOAT32;
   scan.t = stamp;
-  scan.points.clear();
-  scan.points.reserve(static_cast<std::size_t>(c.width) * c.height);
+  start_points(c, scan.points);
   for_each_point(c, [&](const std::uint8_t* p) {
     LidarPoint q;
     if (fast) {
       q.p_L = Eigen::Vector3f(load<float>(p + fx.offset, false), load<float>(p + fy.offset, false),
                               load<float>(p + fz.offset, false));
     } else {
-      q.p_L = Eigen::Vector3f(fx.as_float(p, swap), fy.as_float(p, swap), fz.as_float(p, swap));
+      q.p_L = xyz.at(p, swap);
     }
     if (fi.present()) q.intensity = fi.as_float(p, swap);
     if (fr.present()) {
@@ -431,22 +466,16 @@ bool decode_lidar(const sensor_msgs::PointCloud2& c, LidarScan& scan, std::strin
 }
 
 bool decode_radar(const sensor_msgs::PointCloud2& c, RadarScan& scan, std::string& why) {
-  why = check_cloud(c);
-  if (!why.empty()) return false;
-  const FieldReader fx = find_field(c, {"x"}), fy = find_field(c, {"y"}), fz = find_field(c, {"z"});
-  if (!fx.present() || !fy.present() || !fz.present()) {
-    why = "the cloud lacks one of the fields x, y, z";
-    return false;
-  }
+  XyzFields xyz;
+  if (!open_cloud(c, xyz, why)) return false;
   const FieldReader fd = find_field(c, {"doppler", "velocity", "v_r", "range_rate"});
   const FieldReader fp = find_field(c, {"power", "snr", "rcs", "intensity"});
   const bool swap = c.is_bigendian != 0;
   scan.t = to_seconds(c.header.stamp);
-  scan.points.clear();
-  scan.points.reserve(static_cast<std::size_t>(c.width) * c.height);
+  start_points(c, scan.points);
   for_each_point(c, [&](const std::uint8_t* p) {
     RadarPoint q;
-    q.p_R = Eigen::Vector3f(fx.as_float(p, swap), fy.as_float(p, swap), fz.as_float(p, swap));
+    q.p_R = xyz.at(p, swap);
     if (fd.present()) q.doppler = fd.as_float(p, swap);
     if (fp.present()) q.power = fp.as_float(p, swap);
     scan.points.push_back(q);

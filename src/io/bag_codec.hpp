@@ -12,6 +12,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <boost/shared_ptr.hpp>
 
+#include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 
 namespace fire_livwo::io_detail {
@@ -27,20 +28,23 @@ ros::Time bag_time(const ros::Time& stamp);
 long long time_key(const ros::Time& t);
 /// Sibling topic holding the camera exposure: "/camera/image_raw" → "/camera/exposure".
 std::string exposure_topic(const std::string& camera_topic);
+/// The topic of a sensor.
+const std::string& topic_of(const BagTopics& topics, SensorKind kind);
 
 // ---- measurement -> message (the writer) ------------------------------------------------------
 // Each @throws std::runtime_error for a stamp that cannot be a ROS time (negative, non-finite).
 
 /// Velodyne-layout cloud (x y z intensity ring time; point_step 22).
-sensor_msgs::PointCloud2 lidar_message(const LidarScan& scan);
+sensor_msgs::PointCloud2 to_message(const LidarScan& scan);
 /// Radar cloud (x y z doppler power; point_step 20).
-sensor_msgs::PointCloud2 radar_message(const RadarScan& scan);
+sensor_msgs::PointCloud2 to_message(const RadarScan& scan);
 /// sensor_msgs/Imu without orientation (orientation_covariance[0] = −1).
-sensor_msgs::Imu imu_message(const ImuSample& s);
-/// sensor_msgs/Image (mono8, rgb8 or bgr8). @throws std::runtime_error for an invalid Image.
-sensor_msgs::Image image_message(const Image& img);
+sensor_msgs::Imu to_message(const ImuSample& s);
+/// sensor_msgs/Image (mono8, rgb8 or bgr8; the exposure goes to its own topic).
+/// @throws std::runtime_error for an invalid Image.
+sensor_msgs::Image to_message(const Image& img);
 /// nav_msgs/Odometry carrying the twist only (twist.covariance[35] = −1: no yaw rate).
-nav_msgs::Odometry wheel_message(const WheelTwist& w);
+nav_msgs::Odometry to_message(const WheelTwist& w);
 
 // ---- message -> measurement (the reader) ------------------------------------------------------
 

@@ -7,9 +7,9 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <queue>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -32,20 +32,9 @@ using io_detail::to_seconds;
 constexpr double kReorderWindowS = 1.0;   // header-stamp window for re-sorting recorded bags
 constexpr std::size_t kMaxProblems = 20;  // problems kept in the report
 
-/// A decoded measurement waiting in the re-sorting queue.
-struct Pending {
-  long long stamp_ns = 0;
-  int kind = 0;
-  std::uint64_t seq = 0;
-  Measurement m;
-};
-struct PendingLater {
-  bool operator()(const Pending& a, const Pending& b) const {
-    if (a.stamp_ns != b.stamp_ns) return a.stamp_ns > b.stamp_ns;
-    if (a.kind != b.kind) return a.kind > b.kind;
-    return a.seq > b.seq;
-  }
-};
+/// Order of the re-sorting queue: header stamp [ns], then sensor (in the order of Measurement),
+/// then arrival. A node-based map: measurements are never moved while the queue re-sorts.
+using PendingKey = std::tuple<long long, int, std::uint64_t>;
 
 /// One message of the bag, decoded (or the reason it could not be).
 struct Decoded {
@@ -106,8 +95,8 @@ struct BagReader::Impl {
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
   bool source_done = false;
-  std::map<long long, double> exposures;  // bag time [ns] → exposure [s]
-  std::priority_queue<Pending, std::vector<Pending>, PendingLater> queue;
+  std::map<long long, double> exposures;    // bag time [ns] → exposure [s]
+  std::map<PendingKey, Measurement> queue;  // decoded, waiting to be released in time order
   std::uint64_t seq = 0;
   long long newest_ns = std::numeric_limits<long long>::min();
   long long last_emitted_ns = std::numeric_limits<long long>::min();
@@ -116,7 +105,6 @@ struct BagReader::Impl {
 
   bool release(Measurement& m, BagReadReport& r);
   void read_one(BagReadReport& r);
-  [[nodiscard]] const std::string& topic_of(int kind) const;
   [[nodiscard]] int kind_of_topic(const std::string& topic) const;
   Decoded decode(const rosbag::MessageInstance& mi, int kind) const;
   void enqueue(const std::string& topic, int kind, const ros::Time& record_time, Decoded&& d,
@@ -128,35 +116,30 @@ struct BagReader::Impl {
 /// ready.
 bool BagReader::Impl::release(Measurement& m, BagReadReport& r) {
   const long long window_ns = static_cast<long long>(kReorderWindowS * 1e9);
-  while (!queue.empty() && (source_done || queue.top().stamp_ns + window_ns <= newest_ns)) {
-    Pending p = queue.top();
-    queue.pop();
-    if (p.stamp_ns < last_emitted_ns) {
+  while (!queue.empty() &&
+         (source_done || std::get<0>(queue.begin()->first) + window_ns <= newest_ns)) {
+    auto node = queue.extract(queue.begin());
+    const long long stamp_ns = std::get<0>(node.key());
+    if (stamp_ns < last_emitted_ns) {
       ++r.skipped_backwards;
-      add_problem(r, topic_of(p.kind), format_double(stamp_of(p.m)),
+      add_problem(r, io_detail::topic_of(topics, static_cast<SensorKind>(std::get<1>(node.key()))),
+                  format_double(stamp_of(node.mapped())),
                   "stamped before an earlier message (more than " + format_double(kReorderWindowS) +
                       " s out of order)");
       continue;
     }
-    last_emitted_ns = p.stamp_ns;
-    m = std::move(p.m);
+    last_emitted_ns = stamp_ns;
+    m = std::move(node.mapped());
     ++r.messages_read;
     return true;
   }
   return false;
 }
 
-/// The topic of sensor `kind` (in the order of Measurement).
-const std::string& BagReader::Impl::topic_of(int kind) const {
-  const std::string* names[] = {&topics.imu, &topics.lidar, &topics.radar, &topics.camera,
-                                &topics.wheel};
-  return *names[kind];
-}
-
 /// The sensor of a topic, in the order of Measurement; −1 for other topics.
 int BagReader::Impl::kind_of_topic(const std::string& topic) const {
   for (int k = 0; k < static_cast<int>(std::variant_size_v<Measurement>); ++k) {
-    if (topic == topic_of(k)) return k;
+    if (topic == io_detail::topic_of(topics, static_cast<SensorKind>(k))) return k;
   }
   return -1;
 }
@@ -212,7 +195,7 @@ void BagReader::Impl::enqueue(const std::string& topic, int kind, const ros::Tim
   }
   last_on_topic[topic] = key;
   newest_ns = std::max(newest_ns, key);
-  queue.push(Pending{key, kind, seq++, std::move(d.m)});
+  queue.emplace(PendingKey{key, kind, seq++}, std::move(d.m));
 }
 
 /// Reads the next message of the bag: skips other topics and messages the structure check

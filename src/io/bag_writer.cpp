@@ -4,7 +4,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
 #include <rosbag/bag.h>
 #include <std_msgs/Float64.h>
@@ -39,42 +41,20 @@ BagWriter::BagWriter(const std::string& path, BagTopics topics) : impl_(std::mak
 void BagWriter::write(const Measurement& m) {
   Impl& s = *impl_;
   if (!s.open) throw std::runtime_error("BagWriter '" + s.path + "': write after close()");
-  // Each message's bag time is its header stamp.
-  const auto put = [&s](const std::string& topic, const auto& msg, const ros::Time& stamp) {
-    s.bag.write(topic, bag_time(stamp), msg);
-  };
+  const std::string& topic = io_detail::topic_of(s.topics, kind_of(m));
   try {
-    switch (kind_of(m)) {
-      case SensorKind::kImu: {
-        const auto msg = io_detail::imu_message(std::get<ImuSample>(m));
-        put(s.topics.imu, msg, msg.header.stamp);
-        break;
-      }
-      case SensorKind::kLidar: {
-        const auto msg = io_detail::lidar_message(std::get<LidarScan>(m));
-        put(s.topics.lidar, msg, msg.header.stamp);
-        break;
-      }
-      case SensorKind::kRadar: {
-        const auto msg = io_detail::radar_message(std::get<RadarScan>(m));
-        put(s.topics.radar, msg, msg.header.stamp);
-        break;
-      }
-      case SensorKind::kCamera: {
-        const Image& img = std::get<Image>(m);
-        const auto msg = io_detail::image_message(img);
-        std_msgs::Float64 exposure;
-        exposure.data = img.exposure_s;
-        put(s.exposure, exposure, msg.header.stamp);
-        put(s.topics.camera, msg, msg.header.stamp);
-        break;
-      }
-      case SensorKind::kWheel: {
-        const auto msg = io_detail::wheel_message(std::get<WheelTwist>(m));
-        put(s.topics.wheel, msg, msg.header.stamp);
-        break;
-      }
-    }
+    std::visit(
+        [&](const auto& x) {
+          const auto msg = io_detail::to_message(x);
+          const ros::Time t = bag_time(msg.header.stamp);  // bag time = header stamp
+          if constexpr (std::is_same_v<std::decay_t<decltype(x)>, Image>) {
+            std_msgs::Float64 exposure;
+            exposure.data = x.exposure_s;
+            s.bag.write(s.exposure, t, exposure);
+          }
+          s.bag.write(topic, t, msg);
+        },
+        m);
   } catch (const std::runtime_error&) {
     throw;
   } catch (const std::exception& e) {

@@ -1,14 +1,14 @@
 // calibration.yaml (see calibration_io.hpp). Written by hand (exact numbers, fixed key order),
-// read with yaml-cpp; every key is checked.
+// read with the strict YAML reader (strict_yaml.hpp); every key is checked.
 #include <fire_livwo/io/calibration_io.hpp>
 
 #include <cmath>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "strict_yaml.hpp"
 #include "text_util.hpp"
 
 namespace fire_livwo {
@@ -16,130 +16,42 @@ namespace {
 
 using io_detail::format_double;
 
-std::string node_text(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "<missing>";
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  return e.c_str();
+constexpr int kMaxPixels = 1000000000;  // image size bound [px]
+
+using io_detail::above;
+using io_detail::at_least;
+using io_detail::yaml_text;
+using io_detail::YamlMap;
+
+/// A 3×3 rotation matrix (orthonormal, det +1 within 1e-6). @throws std::invalid_argument.
+void check_rotation(YamlMap& m, const std::string& key, const Eigen::Matrix3d& R) {
+  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (err > 1e-6 || R.determinant() < 0.0) {
+    m.fail(m.key_path(key), yaml_text(m.optional(key)),
+           "the rotation part is not a rotation matrix (|RᵀR − I| = " + format_double(err) + ")");
+  }
 }
 
-/// A YAML map with its key path; every key must be read once, unknown keys are errors.
-class Map {
- public:
-  Map(YAML::Node node, std::string path, std::string file)
-      : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {
-    if (!node_.IsMap()) fail(path_.empty() ? "<root>" : path_, node_text(node_), "expected a map");
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& value,
-                         const std::string& why) const {
-    throw std::invalid_argument(file_ + ": key '" + key + "' = '" + value + "': " + why);
-  }
-  [[nodiscard]] std::string key_path(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  YAML::Node get(const std::string& key) {
-    known_.insert(key);
-    YAML::Node n = node_[key];
-    if (!n.IsDefined() || n.IsNull()) fail(key_path(key), "<missing>", "required key is missing");
-    return n;
-  }
-  double scalar_of(const YAML::Node& n, const std::string& key) const {
-    double v = 0.0;
-    if (!n.IsScalar() || !io_detail::parse_double(n.Scalar(), v) || !std::isfinite(v)) {
-      fail(key, node_text(n), "must be a finite number");
-    }
-    return v;
-  }
-  double number(const std::string& key, double lo, bool open_lo = false) {
-    const YAML::Node n = get(key);
-    const double v = scalar_of(n, key_path(key));
-    if (open_lo ? !(v > lo) : !(v >= lo)) {
-      fail(key_path(key), node_text(n),
-           std::string("must be ") + (open_lo ? "> " : ">= ") + format_double(lo));
-    }
-    return v;
-  }
-  int integer(const std::string& key, int lo) {
-    const YAML::Node n = get(key);
-    const double v = scalar_of(n, key_path(key));
-    if (std::floor(v) != v || v < lo || v > 1e9) {
-      fail(key_path(key), node_text(n), "must be an integer >= " + std::to_string(lo));
-    }
-    return static_cast<int>(v);
-  }
-  std::string text(const std::string& key) {
-    const YAML::Node n = get(key);
-    if (!n.IsScalar()) fail(key_path(key), node_text(n), "must be a string");
-    return n.Scalar();
-  }
-  /// rows × cols matrix as a list of rows.
-  Eigen::MatrixXd matrix(const std::string& key, int rows, int cols) {
-    const YAML::Node n = get(key);
-    const std::string what = "must be a list of " + std::to_string(rows) + " rows of " +
-                             std::to_string(cols) + " numbers";
-    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(rows)) {
-      fail(key_path(key), node_text(n), what);
-    }
-    Eigen::MatrixXd M(rows, cols);
-    for (int r = 0; r < rows; ++r) {
-      const YAML::Node row = n[static_cast<std::size_t>(r)];
-      if (!row.IsSequence() || row.size() != static_cast<std::size_t>(cols)) {
-        fail(key_path(key), node_text(n), what);
-      }
-      for (int c = 0; c < cols; ++c) {
-        M(r, c) = scalar_of(row[static_cast<std::size_t>(c)], key_path(key));
-      }
-    }
-    return M;
-  }
-  Eigen::Vector3d vec3(const std::string& key) {
-    const YAML::Node n = get(key);
-    if (!n.IsSequence() || n.size() != 3)
-      fail(key_path(key), node_text(n), "must be a list of 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = scalar_of(n[static_cast<std::size_t>(i)], key_path(key));
-    return v;
-  }
-  Eigen::Matrix3d rotation(const std::string& key) {
-    const Eigen::Matrix3d R = matrix(key, 3, 3);
-    check_rotation(R, key);
-    return R;
-  }
-  Eigen::Isometry3d transform(const std::string& key) {
-    const Eigen::MatrixXd M = matrix(key, 4, 4);
-    if (M(3, 0) != 0.0 || M(3, 1) != 0.0 || M(3, 2) != 0.0 || M(3, 3) != 1.0) {
-      fail(key_path(key), node_text(node_[key]), "the last row must be [0, 0, 0, 1]");
-    }
-    const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-    check_rotation(R, key);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = R;
-    T.translation() = M.topRightCorner<3, 1>();
-    return T;
-  }
-  Map child(const std::string& key) { return Map(get(key), key_path(key), file_); }
-  void finish() const {
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!known_.count(key)) fail(key_path(key), node_text(kv.second), "unknown key");
-    }
-  }
+/// A rotation written as 3 rows of 3.
+Eigen::Matrix3d rotation(YamlMap& m, const std::string& key) {
+  const Eigen::Matrix3d R = m.matrix(key, 3, 3);
+  check_rotation(m, key, R);
+  return R;
+}
 
- private:
-  void check_rotation(const Eigen::Matrix3d& R, const std::string& key) const {
-    const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-    if (err > 1e-6 || R.determinant() < 0.0) {
-      fail(key_path(key), node_text(node_[key]),
-           "the rotation part is not a rotation matrix (|RᵀR − I| = " + format_double(err) + ")");
-    }
+/// A rigid transform written as 4 rows of 4 (last row [0, 0, 0, 1]).
+Eigen::Isometry3d transform(YamlMap& m, const std::string& key) {
+  const Eigen::MatrixXd M = m.matrix(key, 4, 4);
+  if (M(3, 0) != 0.0 || M(3, 1) != 0.0 || M(3, 2) != 0.0 || M(3, 3) != 1.0) {
+    m.fail(m.key_path(key), yaml_text(m.optional(key)), "the last row must be [0, 0, 0, 1]");
   }
-
-  YAML::Node node_;
-  std::string path_;
-  std::string file_;
-  std::set<std::string> known_;
-};
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  check_rotation(m, key, R);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
 
 std::string row_list(const Eigen::MatrixXd& M, const std::string& indent) {
   std::string s;
@@ -173,70 +85,65 @@ Calibration load_calibration(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error("calibration file '" + path + "' is not valid YAML: " + e.what());
   }
-  Map top(root, "", path);
+  YamlMap top(root, "", path);
   Calibration c;
-  c.gravity_mps2 = top.number("gravity_mps2", 0.0, true);
+  c.gravity_mps2 = top.number("gravity_mps2", above(0.0));
   {
-    Map m = top.child("imu");
-    c.imu_rate_hz = m.number("rate_hz", 0.0, true);
-    c.imu.gyro_noise_density = m.number("gyro_noise_density_radps_rthz", 0.0);
-    c.imu.acc_noise_density = m.number("acc_noise_density_mps2_rthz", 0.0);
-    c.imu.gyro_bias_random_walk = m.number("gyro_bias_random_walk_radps2_rthz", 0.0);
-    c.imu.acc_bias_random_walk = m.number("acc_bias_random_walk_mps3_rthz", 0.0);
+    YamlMap m = top.child("imu");
+    c.imu_rate_hz = m.number("rate_hz", above(0.0));
+    c.imu.gyro_noise_density = m.number("gyro_noise_density_radps_rthz", at_least(0.0));
+    c.imu.acc_noise_density = m.number("acc_noise_density_mps2_rthz", at_least(0.0));
+    c.imu.gyro_bias_random_walk = m.number("gyro_bias_random_walk_radps2_rthz", at_least(0.0));
+    c.imu.acc_bias_random_walk = m.number("acc_bias_random_walk_mps3_rthz", at_least(0.0));
     m.finish();
   }
   {
-    Map m = top.child("lidar");
-    c.lidar_rate_hz = m.number("rate_hz", 0.0, true);
-    c.noise.lidar_range_m = m.number("range_noise_m", 0.0);
-    c.noise.lidar_bearing_rad = m.number("bearing_noise_rad", 0.0);
-    c.T_I_L = m.transform("T_I_L");
+    YamlMap m = top.child("lidar");
+    c.lidar_rate_hz = m.number("rate_hz", above(0.0));
+    c.noise.lidar_range_m = m.number("range_noise_m", at_least(0.0));
+    c.noise.lidar_bearing_rad = m.number("bearing_noise_rad", at_least(0.0));
+    c.T_I_L = transform(m, "T_I_L");
     m.finish();
   }
   {
-    Map m = top.child("radar");
-    c.radar_rate_hz = m.number("rate_hz", 0.0, true);
-    c.noise.radar_range_m = m.number("range_noise_m", 0.0);
-    c.noise.radar_azimuth_rad = m.number("azimuth_noise_rad", 0.0);
-    c.noise.radar_elevation_rad = m.number("elevation_noise_rad", 0.0);
-    c.noise.radar_doppler_mps = m.number("doppler_noise_mps", 0.0);
-    const std::string sign = m.text("doppler_sign");
-    if (sign == "range_rate") {
-      c.doppler_sign = DopplerSign::kRangeRate;
-    } else if (sign == "negative_range_rate") {
-      c.doppler_sign = DopplerSign::kNegativeRangeRate;
-    } else {
-      m.fail("radar.doppler_sign", sign, "must be range_rate or negative_range_rate");
-    }
-    c.T_I_R = m.transform("T_I_R");
+    YamlMap m = top.child("radar");
+    c.radar_rate_hz = m.number("rate_hz", above(0.0));
+    c.noise.radar_range_m = m.number("range_noise_m", at_least(0.0));
+    c.noise.radar_azimuth_rad = m.number("azimuth_noise_rad", at_least(0.0));
+    c.noise.radar_elevation_rad = m.number("elevation_noise_rad", at_least(0.0));
+    c.noise.radar_doppler_mps = m.number("doppler_noise_mps", at_least(0.0));
+    c.doppler_sign = m.choice<DopplerSign>(
+        "doppler_sign", {{"range_rate", DopplerSign::kRangeRate},
+                         {"negative_range_rate", DopplerSign::kNegativeRangeRate}});
+    c.T_I_R = transform(m, "T_I_R");
     m.finish();
   }
   {
-    Map m = top.child("camera");
-    c.camera_rate_hz = m.number("rate_hz", 0.0, true);
+    YamlMap m = top.child("camera");
+    c.camera_rate_hz = m.number("rate_hz", above(0.0));
     auto& k = c.camera;
-    k.width = m.integer("width_px", 0);  // 0 × 0: the rig has no camera
-    k.height = m.integer("height_px", 0);
+    k.width = m.integer("width_px", 0, kMaxPixels);  // 0 × 0: the rig has no camera
+    k.height = m.integer("height_px", 0, kMaxPixels);
     const bool has_camera = k.width > 0 || k.height > 0;
-    k.fx = m.number("fx_px", 0.0, has_camera);
-    k.fy = m.number("fy_px", 0.0, has_camera);
-    k.cx = m.number("cx_px", 0.0);
-    k.cy = m.number("cy_px", 0.0);
-    k.k1 = m.scalar_of(m.get("k1"), "camera.k1");
-    k.k2 = m.scalar_of(m.get("k2"), "camera.k2");
-    k.p1 = m.scalar_of(m.get("p1"), "camera.p1");
-    k.p2 = m.scalar_of(m.get("p2"), "camera.p2");
-    c.noise.camera_intensity = m.number("noise_dn", 0.0);
-    c.T_I_C = m.transform("T_I_C");
+    k.fx = m.number("fx_px", has_camera ? above(0.0) : at_least(0.0));
+    k.fy = m.number("fy_px", has_camera ? above(0.0) : at_least(0.0));
+    k.cx = m.number("cx_px", at_least(0.0));
+    k.cy = m.number("cy_px", at_least(0.0));
+    k.k1 = m.number("k1");
+    k.k2 = m.number("k2");
+    k.p1 = m.number("p1");
+    k.p2 = m.number("p2");
+    c.noise.camera_intensity = m.number("noise_dn", at_least(0.0));
+    c.T_I_C = transform(m, "T_I_C");
     m.finish();
   }
   {
-    Map m = top.child("wheel");
-    c.wheel_rate_hz = m.number("rate_hz", 0.0, true);
-    c.wheel_scale = m.number("scale", 0.0, true);
-    c.noise.wheel_speed_mps = m.number("speed_noise_mps", 0.0);
-    c.noise.wheel_yaw_rate_radps = m.number("yaw_rate_noise_radps", 0.0);
-    c.R_I_W = m.rotation("R_I_W");
+    YamlMap m = top.child("wheel");
+    c.wheel_rate_hz = m.number("rate_hz", above(0.0));
+    c.wheel_scale = m.number("scale", above(0.0));
+    c.noise.wheel_speed_mps = m.number("speed_noise_mps", at_least(0.0));
+    c.noise.wheel_yaw_rate_radps = m.number("yaw_rate_noise_radps", at_least(0.0));
+    c.R_I_W = rotation(m, "R_I_W");
     c.p_I_W = m.vec3("p_I_W_m");
     m.finish();
   }

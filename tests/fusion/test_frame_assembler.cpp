@@ -103,17 +103,9 @@ WheelTwist wheel_at(double t) {
   return w;
 }
 
-std::vector<double> stamps(const std::vector<RadarScan>& v) {
-  std::vector<double> t;
-  for (const auto& x : v) t.push_back(x.t);
-  return t;
-}
-std::vector<double> stamps(const std::vector<Image>& v) {
-  std::vector<double> t;
-  for (const auto& x : v) t.push_back(x.t);
-  return t;
-}
-std::vector<double> stamps(const std::vector<WheelTwist>& v) {
+/// The stamps of a frame's radar scans, images or wheel twists.
+template <typename T>
+std::vector<double> stamps(const std::vector<T>& v) {
   std::vector<double> t;
   for (const auto& x : v) t.push_back(x.t);
   return t;

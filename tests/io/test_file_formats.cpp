@@ -314,6 +314,31 @@ TEST(CalibrationYaml, ErrorsNameKeyAndValue) {
   EXPECT_NE(e.find("rotation"), std::string::npos) << e;
 }
 
+TEST(CalibrationYaml, UnknownKeysAndWrongTypesNameTheKeyPathAndValue) {
+  std::string e = load_error_after("gravity_mps2: 9.80665\n", "gravity_mps2: 9.80665\nextra: 1\n");
+  EXPECT_NE(e.find("'extra' = '1': unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("cal.yaml"), std::string::npos) << e;  // the file
+
+  e = load_error_after("  width_px: 320\n", "  width_px: [320, 240]\n");
+  EXPECT_NE(e.find("'camera.width_px' = '[320, 240]'"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be a finite number"), std::string::npos) << e;
+
+  e = load_error_after("  width_px: 320\n", "  width_px: 320.5\n");
+  EXPECT_NE(e.find("'camera.width_px' = '320.5': must be an integer"), std::string::npos) << e;
+
+  e = load_error_after("  scale: ", "  scale: [1]  # ");
+  EXPECT_NE(e.find("'wheel.scale' = '[1]'"), std::string::npos) << e;
+
+  // The same quantity under another unit is named, with the expected key.
+  e = load_error_after("  rate_hz: 12.5\n", "  rate_s: 0.08\n");
+  EXPECT_NE(e.find("'radar.rate_s' = '0.08'"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected 'rate_hz'"), std::string::npos) << e;
+
+  e = load_error_after("doppler_sign: negative_range_rate", "doppler_sign: {a: 1}");
+  EXPECT_NE(e.find("'radar.doppler_sign'"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be a string"), std::string::npos) << e;
+}
+
 TEST(CalibrationYaml, UnreadableOrInvalidFileNamesThePath) {
   TempDir dir;
   const std::string missing = dir.file("none.yaml");

@@ -90,6 +90,37 @@ TEST(Scenario, TooTightTurnIsRejected) {
   EXPECT_NE(e.find("sections[0].turn_deg"), std::string::npos) << e;
 }
 
+TEST(Scenario, UnknownKeyAndWrongTypeNameKeyPathAndValue) {
+  std::string y = kMinimal;
+  y.replace(y.find("texture: rich"), 13, "texture: rich, colour: red");
+  std::string e = error_of(y);
+  EXPECT_NE(e.find("test.yaml: key 'sections[0].colour' = 'red': unknown key"), std::string::npos)
+      << e;
+
+  y = kMinimal;
+  y.replace(y.find("texture: rich"), 13, "texture: rich, pipe: maybe");
+  e = error_of(y);
+  EXPECT_NE(e.find("'sections[0].pipe' = 'maybe': must be true or false"), std::string::npos) << e;
+
+  y = std::string(kMinimal) + "lidar: {points_per_scan: 10.5}\n";
+  e = error_of(y);
+  EXPECT_NE(e.find("'lidar.points_per_scan' = '10.5': must be an integer"), std::string::npos) << e;
+
+  y = std::string(kMinimal) + "camera: 5\n";
+  e = error_of(y);
+  EXPECT_NE(e.find("'camera' = '5': expected a map"), std::string::npos) << e;
+
+  y = kMinimal;
+  y.replace(y.find("seed: 3"), 7, "seed: -3");
+  e = error_of(y);
+  EXPECT_NE(e.find("'seed' = '-3': must be a non-negative integer"), std::string::npos) << e;
+
+  y = kMinimal;
+  y.replace(y.find("name: t"), 7, "name: [a, b]");
+  e = error_of(y);
+  EXPECT_NE(e.find("'name' = '[a, b]': must be a string"), std::string::npos) << e;
+}
+
 TEST(Scenario, BadTextureAndUnknownBuiltin) {
   std::string y = kMinimal;
   y.replace(y.find("texture: rich"), 13, "texture: shiny");
