@@ -2,17 +2,17 @@
 /// @file ROS1 bags of the five sensors (librosbag-storage; no ROS installation needed at run
 /// time). Standard messages, so that ROS tools and other odometry systems replay them:
 ///
-/// | measurement | message | layout |
-/// | --- | --- | --- |
-/// | ImuSample  | sensor_msgs/Imu | angular_velocity, linear_acceleration (orientation unknown:
-/// covariance[0] = −1) | | LidarScan  | sensor_msgs/PointCloud2 | Velodyne layout: float32 x, y, z,
-/// intensity, uint16 ring, float32 time (s since header.stamp = scan start); point_step 22 | |
-/// RadarScan  | sensor_msgs/PointCloud2 | float32 x, y, z, doppler (range rate, positive receding),
-/// power; point_step 20 | | Image      | sensor_msgs/Image | mono8 (rgb8, bgr8 also read);
-/// header.stamp = mid-exposure; the exposure time goes to the sibling topic `<camera
-/// namespace>/exposure` (std_msgs/Float64, same bag time) | | WheelTwist | nav_msgs/Odometry |
-/// twist.twist.linear = v_W, twist.twist.angular.z = yaw rate; twist.covariance[35] < 0 marks "no
-/// yaw rate" |
+/// - ImuSample: sensor_msgs/Imu; angular_velocity, linear_acceleration (orientation unknown:
+///   orientation_covariance[0] = −1).
+/// - LidarScan: sensor_msgs/PointCloud2, Velodyne layout: float32 x, y, z, intensity, uint16
+///   ring, float32 time (s since header.stamp = scan start); point_step 22.
+/// - RadarScan: sensor_msgs/PointCloud2: float32 x, y, z, doppler (range rate, positive
+///   receding), power; point_step 20.
+/// - Image: sensor_msgs/Image, mono8 (rgb8, bgr8 also read); header.stamp = mid-exposure; the
+///   exposure time goes to the sibling topic `<camera namespace>/exposure` (std_msgs/Float64,
+///   same bag time).
+/// - WheelTwist: nav_msgs/Odometry; twist.twist.linear = v_W, twist.twist.angular.z = yaw rate;
+///   twist.covariance[35] < 0 marks "no yaw rate".
 ///
 /// The reader accepts other PointCloud2 layouts by field name (any order, point_step with
 /// padding, float32/float64/int/uint fields): a LiDAR cloud without `ring` gets ring 0, without
