@@ -48,6 +48,12 @@ struct DegeneracyAwareConfig {
   /// (one frame pins them down worse than 1/√λ_abs metres; default 0.1 m); rotation axes with
   /// less than λ_abs·L² (1/rad²).
   double min_eigenvalue = 100.0;
+  /// Hysteresis of a dropped translation direction: it stays dropped (followed frame to frame)
+  /// until the information along it exceeds release_ratio × the keep threshold for
+  /// release_frames frames in a row — a corridor's axis must not flicker in and out, each
+  /// flicker handing the filter a burst of information from a map built while it drifted.
+  double release_ratio = 4.0;
+  int release_frames = 10;  ///< see release_ratio
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
@@ -59,6 +65,10 @@ struct DegeneracyAwareConfig {
                     "max_eigenvalue_ratio", max_eigenvalue_ratio, "must be finite and >= 1");
     detail::require(std::isfinite(min_eigenvalue) && min_eigenvalue >= 0.0, kOwner,
                     "min_eigenvalue", min_eigenvalue, "must be finite and >= 0");
+    detail::require(std::isfinite(release_ratio) && release_ratio >= 1.0, kOwner, "release_ratio",
+                    release_ratio, "must be finite and >= 1");
+    detail::require(release_frames >= 0, kOwner, "release_frames", release_frames,
+                    "must be >= 0");
   }
 };
 
@@ -106,14 +116,30 @@ class DegeneracyProjection {
     p.rotation_ = analyse(S_r);
     p.analysed_ = true;
     if (!config.enabled) return p;
-    const Eigen::Matrix3d P_p = keep(p.translation_, config.min_eigenvalue, config);
-    const Eigen::Matrix3d P_r = keep(p.rotation_, config.min_eigenvalue * L * L, config);
-    if (p.translation_.dropped + p.rotation_.dropped == 0) return p;
-    p.P_.setZero();
-    p.P_.topLeftCorner<3, 3>() = P_r;
-    p.P_.bottomRightCorner<3, 3>() = P_p;
-    p.identity_ = false;
+    p.S_p_ = S_p;
+    p.keep_from_p_ = keep_threshold(p.translation_, config.min_eigenvalue, config);
+    p.P_p_ = keep(p.translation_, p.keep_from_p_);
+    p.P_r_ = keep(p.rotation_, keep_threshold(p.rotation_, config.min_eigenvalue * L * L, config));
+    p.assemble();
     return p;
+  }
+
+  /// Information (1/m²) the translation Schur complement holds along the unit direction d.
+  double translation_information(const Eigen::Vector3d& d) const { return d.dot(S_p_ * d); }
+  /// The keep threshold of the translation block, max(λ_abs, λ_max / s_th) (1/m²).
+  double translation_threshold() const { return keep_from_p_; }
+  /// True when the unit direction d lies (within ~25°) in the dropped translation subspace.
+  bool drops_translation(const Eigen::Vector3d& d) const {
+    return translation_.dropped > 0 && (d - P_p_ * d).norm() > 0.9;
+  }
+  /// Drops the unit translation direction d as well (hysteresis of a held direction).
+  void force_drop_translation(const Eigen::Vector3d& d) {
+    const Eigen::Vector3d k = P_p_ * d;
+    if (!(k.norm() > 1e-9)) return;
+    P_p_ -= (k / k.norm()) * (k / k.norm()).transpose();
+    ++translation_.dropped;
+    translation_.eigenvectors.col(2) = d;  // report the held direction as the weakest
+    assemble();
   }
 
   /// H' = P H P.
@@ -171,9 +197,21 @@ class DegeneracyProjection {
     }
     return b;
   }
-  static Eigen::Matrix3d keep(Block& b, double lambda_abs, const DegeneracyAwareConfig& config) {
-    const double l_max = std::max(b.eigenvalues(0), 0.0);
-    const double keep_from = std::max(lambda_abs, l_max / config.max_eigenvalue_ratio);
+  void assemble() {
+    identity_ = translation_.dropped + rotation_.dropped == 0;
+    if (identity_) {
+      P_.setIdentity();
+      return;
+    }
+    P_.setZero();
+    P_.topLeftCorner<3, 3>() = P_r_;
+    P_.bottomRightCorner<3, 3>() = P_p_;
+  }
+  static double keep_threshold(const Block& b, double lambda_abs,
+                               const DegeneracyAwareConfig& config) {
+    return std::max(lambda_abs, std::max(b.eigenvalues(0), 0.0) / config.max_eigenvalue_ratio);
+  }
+  static Eigen::Matrix3d keep(Block& b, double keep_from) {
     Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
     b.dropped = 0;
     for (int k = 0; k < 3; ++k) {
@@ -186,6 +224,9 @@ class DegeneracyProjection {
   }
 
   Block translation_, rotation_;
+  Eigen::Matrix3d S_p_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d P_p_ = Eigen::Matrix3d::Identity(), P_r_ = Eigen::Matrix3d::Identity();
+  double keep_from_p_ = 0.0;
   Matrix6 P_ = Matrix6::Identity();
   double range_m_ = 0.0;
   bool identity_ = true;

@@ -97,6 +97,7 @@ class LidarChannel {
         assoc_.empty() ? 0.0 : std::sqrt(sum_r2 / static_cast<double>(assoc_.size()));
     projection_ = DegeneracyProjection::from_information(prior_info_ - tilt_info,
                                                          config_.degeneracy, range_m);
+    hold_degenerate_direction();
     report.matched_first = static_cast<int>(assoc_.size());
     suppressed_ = report.matched_first < config_.min_matched_points ||
                   report.match_ratio() < config_.min_match_ratio;
@@ -194,6 +195,30 @@ class LidarChannel {
     double inv_sigma;    // 1 / σ of the distance
   };
 
+  // Hysteresis of a dropped translation direction (DegeneracyAwareConfig::release_ratio).
+  void hold_degenerate_direction() {
+    const DegeneracyAwareConfig& c = config_.degeneracy;
+    if (!c.enabled) return;
+    if (held_) {
+      if (projection_.drops_translation(held_dir_)) {
+        above_ = 0;
+      } else if (projection_.translation_information(held_dir_) >
+                 c.release_ratio * projection_.translation_threshold()) {
+        if (++above_ >= c.release_frames) held_ = false;
+      } else {
+        above_ = 0;
+      }
+      if (held_ && !projection_.drops_translation(held_dir_)) {
+        projection_.force_drop_translation(held_dir_);
+      }
+    }
+    if (projection_.translation().dropped > 0) {
+      held_dir_ = projection_.translation().weakest();
+      if (!held_) above_ = 0;
+      held_ = true;
+    }
+  }
+
   static const LidarChannelConfig& validated(const LidarChannelConfig& c) {
     c.validate();
     return c;
@@ -228,6 +253,9 @@ class LidarChannel {
   Matrix6 prior_info_ = Matrix6::Zero();
   DegeneracyProjection projection_;
   double weight_ = 1.0;
+  bool held_ = false;                      // a translation direction is held dropped
+  Vec3d held_dir_ = Vec3d::UnitX();        // that direction (G)
+  int above_ = 0;                          // frames its information exceeded the release level
   double noise_scale_ = 1.0;
   int final_matched_ = 0;
   bool suppressed_ = true;

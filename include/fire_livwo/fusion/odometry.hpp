@@ -232,7 +232,14 @@ class Odometry {
     });
   }
 
+  // The first frame with data builds the map at the start pose; without data it waits.
   void build_map(Result& result) {
+    bool any = false;
+    for (const ChannelReport& r : result.channels) any = any || r.has_data;
+    if (!any) {
+      result.reason = no_update_reason(result);
+      return;
+    }
     ScopedStageTimer timer(result.timing.map_ms);
     write_channels(result);
     map_built_ = true;
