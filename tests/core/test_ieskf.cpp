@@ -295,3 +295,189 @@ TEST(Covariance, RepairSymmetrisesAndClampsAndReports) {
   N(2, 2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(fl::repair_covariance(N).non_finite);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Convergence per component.
+
+namespace {
+
+struct Metres : fl::Component<fl::EuclideanManifold<1>> {
+  static constexpr const char* kName = "metres";
+};
+// The same physical quantity in millimetres, declaring that 1000 of its units weigh like 1 m.
+struct Millimetres : fl::Component<fl::EuclideanManifold<1>> {
+  static constexpr const char* kName = "millimetres";
+  static constexpr double kConvergenceScale = 1e3;
+};
+// The same in millimetres without a declared scale (judged as if 1 mm were 1 m).
+struct MillimetresUndeclared : fl::Component<fl::EuclideanManifold<1>> {
+  static constexpr const char* kName = "millimetres_undeclared";
+};
+
+// r = (a² − z)/σ on the metres component: nonlinear, so the update iterates.
+struct SquareFactor {
+  static constexpr int kResidualDim = 1;
+  using Components = fl::ComponentList<Metres>;
+  double z = 4.0;
+  double sigma = 0.01;
+  template <class State>
+  bool linearize(const State& x, fl::FactorResidual<SquareFactor>& r,
+                 fl::FactorJacobian<SquareFactor>* J = nullptr) const {
+    const double a = x.template get<Metres>()(0);
+    r(0) = (a * a - z) / sigma;
+    if (J) (*J)(0, 0) = 2.0 * a / sigma;
+    return true;
+  }
+};
+
+// Prior: a ~ 1 ± 0.5 m and the second component = 1000·a mm, 99.9 % correlated, so its step
+// is ~1000 times a's step in its own unit.
+template <class Mm>
+fl::UpdateResult<2> solve_with_millimetres(double* a_out, double* mm_out) {
+  using S = fl::ManifoldState<double, Metres, Mm>;
+  S x0;
+  x0.template get<Metres>()(0) = 1.0;
+  x0.template get<Mm>()(0) = 1000.0;
+  Eigen::Matrix2d P;
+  P << 0.25, 0.999 * 0.5 * 500.0, 0.999 * 0.5 * 500.0, 500.0 * 500.0;
+  fl::IteratedEskf<S> filter(x0, P);
+  fl::IeskfOptions opt{30, 1e-3};
+  const auto r = filter.update(opt, SquareFactor{});
+  *a_out = filter.state().template get<Metres>()(0);
+  *mm_out = filter.state().template get<Mm>()(0);
+  return r;
+}
+
+}  // namespace
+
+TEST(IeskfConvergence, EachComponentIsJudgedInItsOwnUnit) {
+  double a_scaled = 0.0, mm_scaled = 0.0, a_raw = 0.0, mm_raw = 0.0;
+  const auto scaled = solve_with_millimetres<Millimetres>(&a_scaled, &mm_scaled);
+  const auto raw = solve_with_millimetres<MillimetresUndeclared>(&a_raw, &mm_raw);
+  ASSERT_TRUE(scaled.converged);
+  ASSERT_TRUE(raw.converged);
+  EXPECT_LT(scaled.last_step, 1e-3);
+  // Judged in millimetres as if they were metres, the correlated component keeps the update
+  // iterating after a has converged to 1e-3 m; with its declared scale it does not.
+  EXPECT_LT(scaled.iterations, raw.iterations) << scaled.iterations << " vs " << raw.iterations;
+  // Same answer (a → 2 m) to the threshold.
+  EXPECT_NEAR(a_scaled, 2.0, 1e-3);
+  EXPECT_NEAR(a_scaled, a_raw, 1e-3);
+  EXPECT_NEAR(mm_scaled, mm_raw, 1.0);
+}
+
+// NavState: the test waits for rotation [rad] and position [m] only. A prior with the p–v
+// correlation of a propagated state makes the velocity step ~δp/Δt; waiting for it as well
+// (the old test over all components, or set_convergence_scale<v_G>(1)) costs iterations.
+TEST(IeskfConvergence, NavStateWaitsForThePoseAndVelocityOnRequest) {
+  std::mt19937 rng(91);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const fl::NavState truth = fl::testing::random_state<fl::NavState>(rng, 1.0);
+  fl::NavState::Tangent err = fl::NavState::Tangent::Zero();
+  err.segment<3>(0) = fl::Vec3d(0.3, -0.2, 0.25);
+  err.segment<3>(3) = fl::Vec3d(0.3, 0.1, -0.2);
+  const fl::NavState prior = truth.plus(err);
+  // P with p–v correlation: position = velocity·0.1 s plus a little.
+  Eigen::Matrix<double, 18, 18> G = Eigen::Matrix<double, 18, 18>::Identity();
+  G.block<3, 3>(3, 6) = fl::Mat3d::Identity() * 0.1;
+  Eigen::Matrix<double, 18, 1> sd = Eigen::Matrix<double, 18, 1>::Constant(0.1);
+  sd.segment<3>(0).setConstant(0.4);
+  sd.segment<3>(3).setConstant(0.05);
+  sd.segment<3>(6).setConstant(4.0);
+  const fl::NavState::Covariance P = G * sd.cwiseAbs2().asDiagonal() * G.transpose();
+  std::vector<fl::PositionFactor> factors;
+  for (int k = 0; k < 5; ++k) {
+    const fl::Vec3d lever(2.0 * n(rng), 2.0 * n(rng), 2.0 * n(rng));
+    factors.emplace_back(truth.get<fl::nav::R_G_I>() * lever + truth.get<fl::nav::p_G_I>(),
+                         fl::Mat3d::Identity() * 1e-4, lever);
+  }
+  const fl::IeskfOptions opt{20, 1e-3};
+  fl::IteratedEskf<fl::NavState> pose_only(prior, P);
+  const auto r_pose = pose_only.update(opt, factors);
+  fl::IteratedEskf<fl::NavState> with_v(prior, P);
+  with_v.set_convergence_scale<fl::nav::v_G>(1.0);
+  EXPECT_EQ(with_v.convergence_scales()(6), 1.0);
+  const auto r_v = with_v.update(opt, factors);
+  ASSERT_TRUE(r_pose.converged);
+  ASSERT_TRUE(r_v.converged);
+  EXPECT_LT(r_pose.iterations, r_v.iterations) << r_pose.iterations << " vs " << r_v.iterations;
+  // The pose agrees to the threshold.
+  EXPECT_LT(pose_only.state().minus(with_v.state()).segment<6>(0).cwiseAbs().maxCoeff(), 1e-3);
+
+  try {
+    with_v.set_convergence_scale<fl::nav::v_G>(0.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("v_G"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Posterior covariance transport.
+
+// One iteration (max_iterations = 1) with a large rotation correction: the normal matrix N is
+// built at the prior x̂, the estimate is x̂ ⊞ δ with |δθ| ≈ 0.7 rad. Reference: the linearized
+// posterior e ~ N(δ, N⁻¹) in the tangent at x̂, mapped to the tangent at the estimate,
+// (x̂ ⊞ e) ⊟ x⁺, by Monte Carlo and by central differences. The untransported N⁻¹ is off.
+TEST(IeskfTransport, PosteriorCovarianceLivesInTheTangentOfTheEstimate) {
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> n(0.0, 1.0);
+  fl::PoseState truth;
+  truth.get<fl::nav::R_G_I>() = fl::so3::Exp(fl::Vec3d(0.2, -0.1, 0.4));
+  truth.get<fl::nav::p_G_I>() = fl::Vec3d(1.0, -2.0, 0.5);
+  fl::PoseState::Tangent err;
+  err << 0.1, 0.6, -0.3, 0.2, -0.1, 0.1;
+  const fl::PoseState prior = truth.plus(err);
+  const fl::PoseState::Covariance P0 = fl::PoseState::Covariance::Identity() * 0.5;
+  // Prisms nearly along one body axis: rotation about that axis is weakly observed, so the
+  // posterior rotation covariance is very anisotropic and a rotated frame changes it visibly.
+  std::vector<fl::PositionFactor> factors;
+  for (int k = 0; k < 6; ++k) {
+    const fl::Vec3d lever(3.0 * n(rng), 0.05 * n(rng), 0.05 * n(rng));
+    factors.emplace_back(truth.get<fl::nav::R_G_I>() * lever + truth.get<fl::nav::p_G_I>(),
+                         fl::Mat3d::Identity() * 1e-6, lever);
+  }
+  fl::IteratedEskf<fl::PoseState> filter(prior, P0);
+  const auto result = filter.update(fl::IeskfOptions{1, 1e-3}, factors);
+  ASSERT_TRUE(result.updated);
+  ASSERT_EQ(result.iterations, 1);
+  const fl::PoseState& x_post = filter.state();
+  const fl::PoseState::Tangent delta = x_post.minus(prior);
+  ASSERT_GT(delta.head<3>().norm(), 0.5);
+
+  // N at the prior (A = I there) and the untransported posterior N⁻¹.
+  fl::InformationAccumulator<fl::PoseState> acc;
+  acc.add_all(factors, prior);
+  const fl::PoseState::Covariance N = acc.information() + P0.inverse();
+  const fl::PoseState::Covariance Ninv = N.inverse();
+
+  // Central differences of e ↦ (x̂ ⊞ e) ⊟ x⁺ at e = δ.
+  fl::PoseState::Covariance Jn;
+  const double h = 1e-6;
+  for (int i = 0; i < 6; ++i) {
+    fl::PoseState::Tangent e = fl::PoseState::Tangent::Zero();
+    e(i) = h;
+    Jn.col(i) = (prior.plus(delta + e).minus(x_post) - prior.plus(delta - e).minus(x_post)) / (2 * h);
+  }
+  const fl::PoseState::Covariance P_num = Jn * Ninv * Jn.transpose();
+
+  // Monte Carlo.
+  const Eigen::Matrix<double, 6, 6> L = Ninv.llt().matrixL();
+  const int samples = 20000;
+  fl::PoseState::Covariance P_mc = fl::PoseState::Covariance::Zero();
+  for (int s = 0; s < samples; ++s) {
+    fl::PoseState::Tangent z;
+    for (int i = 0; i < 6; ++i) z(i) = n(rng);
+    const fl::PoseState::Tangent y = prior.plus(delta + L * z).minus(x_post);
+    P_mc += y * y.transpose();
+  }
+  P_mc /= samples;
+
+  const fl::PoseState::Covariance& P = filter.covariance();
+  auto rel = [](const fl::PoseState::Covariance& a, const fl::PoseState::Covariance& b) {
+    return (a - b).norm() / b.norm();
+  };
+  EXPECT_LT(rel(P, P_num), 1e-6) << "\n" << P << "\n\n" << P_num;
+  EXPECT_LT(rel(P, P_mc), 0.03) << rel(P, P_mc);
+  EXPECT_GT(rel(Ninv, P_mc), 0.2) << rel(Ninv, P_mc);  // the transport matters here
+}

@@ -263,3 +263,127 @@ TEST(Undistortion, RecoversTheStaticSceneUnderKnownMotion) {
   EXPECT_GT(raw_worst, 0.5);  // the distortion is real (metres at 35 m range)
   EXPECT_LT(worst, 1e-3) << worst;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Refused steps: the filter time stays where the state is.
+
+namespace {
+// A finite but absurd reading (a corrupted sample that passes add()): propagating with it
+// overflows the covariance, so predict() refuses the step.
+fl::ImuSample corrupted(const AnalyticMotion& m, double t) {
+  fl::ImuSample s = m.sample(t);
+  s.acc = Vec3d(1e200, -1e200, 1e200);
+  return s;
+}
+double state_error(const NavState& x, const NavState& truth) {
+  return x.minus(truth).head<9>().cwiseAbs().maxCoeff();
+}
+}  // namespace
+
+// The corrupted sample's step is refused and the sample dropped; the next interval is bridged
+// from the last good sample, so the constant motion is still reproduced exactly at the target.
+TEST(ImuPropagation, RefusedStepIsDroppedAndBridged) {
+  const AnalyticMotion m;
+  fl::IteratedEskf<NavState> filter(m.state(0.0), NavState::Covariance::Identity() * 1e-6);
+  fl::ImuPropagator prop;
+  prop.reset(0.0, m.sample(0.0));
+  ASSERT_TRUE(prop.add(m.sample(0.005)));
+  ASSERT_TRUE(prop.add(corrupted(m, 0.010)));
+  ASSERT_TRUE(prop.add(m.sample(0.015)));
+  ASSERT_TRUE(prop.add(m.sample(0.020)));
+  fl::PoseTrack track;
+  const fl::PropagationReport rep = prop.propagate_to(filter, 0.020, &track);
+  EXPECT_EQ(rep.failed_steps, 1);
+  EXPECT_EQ(rep.last_failure, fl::PredictStatus::kNonFiniteResult);
+  EXPECT_EQ(rep.steps, 3);
+  EXPECT_TRUE(rep.reached_target);
+  EXPECT_EQ(rep.t_reached, 0.020);
+  EXPECT_EQ(prop.time(), 0.020);
+  EXPECT_NEAR(rep.max_step_s, 0.010, 1e-15);  // the bridged interval 0.005 → 0.015
+  EXPECT_LT(state_error(filter.state(), m.state(0.020)), 1e-10);
+  EXPECT_TRUE(filter.covariance().allFinite());
+  // No knot for the refused step: 0, 0.005, 0.015 and the final one at 0.020.
+  ASSERT_EQ(track.knots().size(), 4u);
+  EXPECT_EQ(track.knots()[1].t, 0.005);
+  EXPECT_EQ(track.knots()[2].t, 0.015);
+  EXPECT_EQ(track.knots()[3].t, 0.020);
+  EXPECT_LT((track.pose_at(0.010).p - m.p(0.010)).norm(), 1e-10);
+}
+
+// A refused last step leaves time() before the target and the state at time(); a later call
+// continues from there. (The target lies between a good and a corrupted sample, so the final
+// partial step interpolates the corrupted reading and is refused.)
+TEST(ImuPropagation, RefusedLastStepKeepsTheTime) {
+  const AnalyticMotion m;
+  fl::IteratedEskf<NavState> filter(m.state(0.0), NavState::Covariance::Identity() * 1e-6);
+  fl::ImuPropagator prop;
+  prop.reset(0.0, m.sample(0.0));
+  prop.add(m.sample(0.005));
+  prop.add(corrupted(m, 0.010));
+  fl::IteratedEskf<NavState> probe(m.state(0.0), NavState::Covariance::Identity() * 1e-6);
+  {
+    fl::ImuPropagator p2;
+    p2.reset(0.0, m.sample(0.0));
+    p2.add(m.sample(0.005));
+    p2.propagate_to(probe, 0.005);
+  }
+  fl::PoseTrack track;
+  const fl::PropagationReport rep = prop.propagate_to(filter, 0.0075, &track);
+  EXPECT_EQ(rep.steps, 1);
+  EXPECT_EQ(rep.failed_steps, 1);
+  EXPECT_FALSE(rep.reached_target);
+  EXPECT_EQ(rep.t_reached, 0.005);
+  EXPECT_EQ(prop.time(), 0.005);
+  EXPECT_EQ(track.knots().back().t, 0.005);
+  EXPECT_LT(state_error(filter.state(), m.state(0.005)), 1e-12);
+  EXPECT_EQ(filter.state().minus(probe.state()).norm(), 0.0);
+  EXPECT_EQ((filter.covariance() - probe.covariance()).norm(), 0.0);
+  // A sample older than the buffered one is still refused by add() (stamps only increase).
+  EXPECT_FALSE(prop.add(m.sample(0.008)));
+
+  prop.add(m.sample(0.015));
+  const fl::PropagationReport rep2 = prop.propagate_to(filter, 0.015);
+  EXPECT_EQ(rep2.failed_steps, 1);  // the corrupted sample, now dropped
+  EXPECT_EQ(rep2.steps, 1);         // bridged 0.005 → 0.015
+  EXPECT_TRUE(rep2.reached_target);
+  EXPECT_EQ(prop.time(), 0.015);
+  EXPECT_LT(state_error(filter.state(), m.state(0.015)), 1e-10);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Angular rate and velocity at any time from the pose track.
+
+// Constant body rate, constant world acceleration and a gyro bias that the state knows: the
+// track returns the bias-corrected rate ω and v(t) at any stamp, consistent with pose_at().
+TEST(PoseTrack, RateAndVelocityAtAnyTime) {
+  AnalyticMotion m;
+  m.omega = Vec3d(0.2, -0.4, 0.9);
+  m.bg = Vec3d(0.01, -0.02, 0.005);
+  m.ba = Vec3d(0.05, 0.02, -0.03);
+  fl::PoseTrack track;
+  propagate_analytic(m, 200.0, 0.1, &track);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> ut(0.0, 0.1);
+  std::vector<double> times{0.0, 0.005, 0.0475, 0.1};
+  for (int i = 0; i < 50; ++i) times.push_back(ut(rng));
+  for (const double t : times) {
+    EXPECT_LT((track.angular_rate_at(t) - m.omega).norm(), 1e-12) << "t=" << t;
+    EXPECT_LT((track.velocity_at(t) - m.v(t)).norm(), 1e-10) << "t=" << t;
+    // ω̂ = ω_m − b_g: another bias shifts the rate by the difference (∂ω̂/∂b_g = −I).
+    const Vec3d db(1e-3, -2e-3, 3e-3);
+    EXPECT_LT((track.angular_rate_at(t, m.bg + db) - (m.omega - db)).norm(), 1e-12);
+    // Consistent with the pose: v = dp/dt and [ω]× = Rᵀ dR/dt (central differences inside
+    // a step).
+    const double h = 1e-6;
+    const fl::Pose a = track.pose_at(t - h), b = track.pose_at(t + h);
+    if (track.segment(t - h) == track.segment(t + h)) {
+      EXPECT_LT((track.velocity_at(t) - (b.p - a.p) / (2 * h)).norm(), 1e-7) << "t=" << t;
+      EXPECT_LT((track.angular_rate_at(t) - so3::Log<double>(a.R.transpose() * b.R) / (2 * h)).norm(),
+                1e-7)
+          << "t=" << t;
+    }
+  }
+  // The last knot carries the motion at the end: a stamp at the scan end sees the rate, not 0.
+  EXPECT_LT((track.knots().back().omega_I - m.omega).norm(), 1e-12);
+  EXPECT_LT((track.knots().back().b_g - m.bg).norm(), 0.0 + 1e-15);
+}

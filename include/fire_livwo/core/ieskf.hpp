@@ -7,10 +7,20 @@
 /// solved in information form around the current iterate x_j:
 ///   (Σ JᵢᵀJᵢ + Aᵀ P̂⁻¹ A) δ = −(Σ Jᵢᵀ rᵢ + Aᵀ P̂⁻¹ (x_j ⊟ x̂)),   A = ∂((x_j ⊞ δ) ⊟ x̂)/∂δ,
 /// which is the prior term handled on the manifold across iterations (FAST-LIO2's J⁻¹ P J⁻ᵀ).
-/// The posterior covariance is the inverse of the final normal matrix. The system is kDof×kDof
-/// whatever the number of residuals.
+/// The system is kDof×kDof whatever the number of residuals.
+///
+/// Convergence: the step δ is compared per component, in each component's own unit scaled by
+/// convergence_scale<Tag>() (manifold.hpp): converged when max_i |δ_i|/s_i < threshold. For
+/// NavState that is |δθ| [rad] and |δp| [m] (navigation_state.hpp); augmented components take part
+/// in their own unit unless their tag says otherwise.
+///
+/// Posterior covariance: the inverse N⁻¹ of the normal matrix at the last linearization point x_j
+/// is the covariance of the error in the tangent at x_j, whose mean is the last step δ. The
+/// estimate is x_j ⊞ δ, so the covariance is moved to that tangent (IKFoM does the same):
+///   P⁺ = J N⁻¹ Jᵀ,   J = ∂((x_j ⊞ (δ + ε)) ⊟ (x_j ⊞ δ))/∂ε = blockdiag(J_r(δθ), I, ...).
 
 #include <fire_livwo/core/covariance.hpp>
+#include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/core/information_accumulator.hpp>
 
 #include <Eigen/Cholesky>
@@ -23,10 +33,13 @@
 
 namespace fire_livwo {
 
-/// Options of the iterated update.
+/// Options of the iterated update (aggregate: `IeskfOptions{4, 1e-3}`).
 struct IeskfOptions {
-  int max_iterations = 5;                ///< cap on linearizations per update
-  double convergence_threshold = 1e-4;   ///< converged when every |δ_i| is below (rad, m, m/s, ...)
+  int max_iterations = 5;  ///< cap on linearizations per update
+  /// Converged when every component's step, divided by its convergence scale, is below this:
+  /// for NavState |δθ| < threshold [rad] and |δp| < threshold [m] (FAST-LIO2 uses 1e-3); see
+  /// convergence_scale() for augmented components.
+  double convergence_threshold = 1e-4;
 
   /// Throws std::invalid_argument naming the key and the value when an option is impossible.
   void validate() const {
@@ -68,6 +81,8 @@ struct UpdateResult {
   AccumulationCounts counts;   ///< what the last iteration used and skipped
   bool solver_failed = false;  ///< the normal equations were singular/non-finite; state restored
   CovarianceHealth covariance; ///< what the posterior covariance repair found
+  /// max_i |δ_i| / s_i of the last step (the quantity compared with convergence_threshold).
+  double last_step = 0.0;
   /// Measurement information HᵀR⁻¹H at the final linearization (input of the degeneracy
   /// detectors: its rotation and translation blocks are the paper's H_rr and H_pp).
   Eigen::Matrix<double, Dof, Dof> information = Eigen::Matrix<double, Dof, Dof>::Zero();
@@ -101,7 +116,28 @@ class IteratedEskf {
 
   /// Starts from x0 with covariance P0. Throws std::invalid_argument when x0 or P0 holds NaN/Inf
   /// or P0 is not a covariance that can be repaired.
-  IteratedEskf(const State& x0, const Covariance& P0) { reset(x0, P0); }
+  IteratedEskf(const State& x0, const Covariance& P0)
+      : scales_(State::convergence_scales()), inv_scales_(scales_.cwiseInverse()) {
+    reset(x0, P0);
+  }
+
+  /// Overrides the convergence scale of component `Tag` (default convergence_scale<Tag>()): the
+  /// step in Tag's unit that counts as 1 in the convergence test, e.g.
+  /// `set_convergence_scale<nav::v_G>(1.0)` to also wait for the velocity [m/s];
+  /// kNotInConvergenceTest leaves the component out. Throws std::invalid_argument naming the
+  /// component unless scale > 0 (+inf allowed).
+  template <class Tag>
+  void set_convergence_scale(double scale) {
+    detail::require(scale > 0.0, "IteratedEskf.convergence_scale",
+                    State::template name<Tag>().c_str(), scale,
+                    "must be > 0 (use kNotInConvergenceTest to leave a component out)");
+    constexpr int o = State::template offset<Tag>();
+    constexpr int n = Tag::Manifold::kDof;
+    scales_.template segment<n>(o).setConstant(scale);
+    inv_scales_.template segment<n>(o).setConstant(1.0 / scale);
+  }
+  /// Per-DoF convergence scales in use.
+  const Tangent& convergence_scales() const { return scales_; }
 
   /// Replaces state and covariance (same checks as the constructor).
   void reset(const State& x0, const Covariance& P0) {
@@ -164,6 +200,8 @@ class IteratedEskf {
     }
 
     State x = x_prior;
+    State x_lin = x_prior;  // linearization point of `normal`
+    Tangent delta = Tangent::Zero();
     Covariance normal = Covariance::Zero();
     for (int it = 0; it < options.max_iterations; ++it) {
       acc_.reset();
@@ -172,12 +210,16 @@ class IteratedEskf {
         result.counts = acc_.counts();
         return result;  // nothing usable: no update, state and covariance untouched
       }
+      // Prior term with A = ∂((x ⊞ δ) ⊟ x̂)/∂δ block-diagonal: Aᵀ P̂⁻¹ A and Aᵀ P̂⁻¹ d, applied
+      // blockwise (identity on vector components).
       const Tangent d = x.minus(x_prior);
-      const Covariance A = x.d_minus_d_x(x_prior);
-      const Covariance prior_info = A.transpose() * P_prior_inv * A;
-      normal = acc_.information() + prior_info;
-      const Tangent rhs = -(acc_.gradient() + A.transpose() * (P_prior_inv * d));
-      const double cost = acc_.cost() + d.dot(P_prior_inv * d);
+      Tangent prior_grad = P_prior_inv * d;
+      const double cost = acc_.cost() + d.dot(prior_grad);
+      normal = P_prior_inv;
+      x.d_minus_congruence(x_prior, normal);
+      x.d_minus_transpose_times(x_prior, prior_grad);
+      normal += acc_.information();
+      const Tangent rhs = -(acc_.gradient() + prior_grad);
       if (it == 0) result.initial_cost = cost;
       result.final_cost = cost;
       result.iterations = it + 1;
@@ -185,19 +227,23 @@ class IteratedEskf {
       result.information = acc_.information();
 
       Eigen::LDLT<Covariance> ldlt(normal);
-      const Tangent delta = ldlt.solve(rhs);
+      delta = ldlt.solve(rhs);
       if (ldlt.info() != Eigen::Success || !delta.allFinite()) {
         result.solver_failed = true;
         return result;  // state and covariance untouched
       }
-      x = x.plus(delta);
-      if (delta.cwiseAbs().maxCoeff() < options.convergence_threshold) {
+      x_lin = x;
+      x = x_lin.plus(delta);
+      // Per-component test in each component's unit (excluded components have 1/s = 0).
+      result.last_step = delta.cwiseAbs().cwiseProduct(inv_scales_).maxCoeff();
+      if (result.last_step < options.convergence_threshold) {
         result.converged = true;
         break;
       }
     }
     x.normalize();
     Covariance P = Eigen::LDLT<Covariance>(normal).solve(Covariance::Identity());
+    x_lin.transport_covariance(delta, P);  // N⁻¹ lives at x_lin; the estimate is x_lin ⊞ δ
     result.covariance = repair_covariance(P);
     if (!x.all_finite() || result.covariance.non_finite) {
       result.solver_failed = true;
@@ -225,6 +271,8 @@ class IteratedEskf {
     }
   }
 
+  Tangent scales_;      // convergence scale per DoF
+  Tangent inv_scales_;  // 1 / scales_ (0 for components left out)
   State x_;
   Covariance P_;
   InformationAccumulator<State> acc_;

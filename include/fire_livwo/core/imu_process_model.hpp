@@ -58,6 +58,10 @@ struct ImuIntervalMotion {
 /// The IMU kinematic model as a process model for IteratedEskf::predict().
 class ImuProcessModel {
  public:
+  /// The components this model propagates; any other component of the state is held constant
+  /// (identity rows in F, no noise; AugmentedProcessModel adds random walks to them).
+  using Components = NavState::Components;
+
   /// Noise densities of the IMU (see ImuNoise for units).
   explicit ImuProcessModel(const ImuNoise& noise = ImuNoise{}) : noise_(noise) {}
 

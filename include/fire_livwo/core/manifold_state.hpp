@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <string>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -24,6 +25,11 @@ template <class... Tags>
 struct ComponentList {
   static constexpr int kSize = static_cast<int>(sizeof...(Tags));
   static constexpr int kDof = (0 + ... + Tags::Manifold::kDof);
+  /// True when `Tag` is in the list.
+  template <class Tag>
+  static constexpr bool contains() {
+    return (std::is_same_v<Tag, Tags> || ...);
+  }
 };
 
 namespace detail {
@@ -48,6 +54,11 @@ constexpr int offset_of() {
   }
   return -1;
 }
+
+template <class Tag, class = void>
+struct has_name : std::false_type {};
+template <class Tag>
+struct has_name<Tag, std::void_t<decltype(Tag::kName)>> : std::true_type {};
 
 template <class... Tags>
 constexpr bool all_distinct() {
@@ -104,6 +115,46 @@ class ManifoldState {
   static constexpr int dof() {
     return Tag::Manifold::kDof;
   }
+  /// Tangent offsets of the components, in order.
+  static constexpr std::array<int, kNumComponents> offsets() {
+    return {detail::offset_of<Tags, Tags...>()...};
+  }
+  /// Degrees of freedom of the components, in order.
+  static constexpr std::array<int, kNumComponents> dofs() { return {Tags::Manifold::kDof...}; }
+  /// For each component, whether `List` (a ComponentList) contains it.
+  template <class List>
+  static constexpr std::array<bool, kNumComponents> in_list() {
+    return {List::template contains<Tags>()...};
+  }
+
+  /// Name of `Tag` for messages and configuration: its `kName`, else "component<index>".
+  template <class Tag>
+  static std::string name() {
+    if constexpr (detail::has_name<Tag>::value) {
+      return Tag::kName;
+    } else {
+      return "component" + std::to_string(index<Tag>());
+    }
+  }
+  /// Names of the components, in order.
+  static std::array<std::string, kNumComponents> names() { return {name<Tags>()...}; }
+  /// Index of the component called `n` (see name()), or −1.
+  static int index_of_name(const std::string& n) {
+    const auto all = names();
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i] == n) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  /// Per-DoF convergence scales (convergence_scale<Tag>() repeated over each component's DoF).
+  static Eigen::Matrix<double, kDof, 1> convergence_scales() {
+    Eigen::Matrix<double, kDof, 1> s;
+    ((s.template segment<Tags::Manifold::kDof>(offset<Tags>()).setConstant(
+         convergence_scale<Tags>())),
+     ...);
+    return s;
+  }
 
   /// Every component at its identity (zero vectors, identity rotation).
   ManifoldState() : values_(Tags::Manifold::template identity<Scalar>()...) {}
@@ -141,6 +192,41 @@ class ManifoldState {
     Covariance J = Covariance::Zero();
     d_minus_impl(y, J, std::index_sequence_for<Tags...>{});
     return J;
+  }
+
+  /// Covariance transport to x ⊞ δ: J = ∂((x ⊞ (δ + ε)) ⊟ (x ⊞ δ))/∂ε at ε = 0, block-diagonal
+  /// (J_r(δθ) for SO(3) blocks, I for vectors). An error e ~ N(δ, P) in the tangent at x is,
+  /// to first order, N(0, J P Jᵀ) in the tangent at x ⊞ δ.
+  Covariance transport_jacobian(const Tangent& delta) const {
+    Covariance J = Covariance::Zero();
+    transport_impl(delta, J, std::index_sequence_for<Tags...>{});
+    return J;
+  }
+
+  /// P ← J P Jᵀ with J = transport_jacobian(delta), touching only the blocks whose transport is
+  /// not the identity (O(k·kDof) per SO(3) block instead of two dense products).
+  template <class Derived>
+  void transport_covariance(const Tangent& delta, Eigen::MatrixBase<Derived>& P) const {
+    static_assert(Derived::RowsAtCompileTime == kDof && Derived::ColsAtCompileTime == kDof,
+                  "P must be kDof x kDof");
+    transport_cov_impl(delta, P, std::index_sequence_for<Tags...>{});
+  }
+
+  /// M ← Aᵀ M A with A = d_minus_d_x(y), block-diagonal: only the blocks of components that are
+  /// not vector spaces are touched (the filter's prior information Aᵀ P̂⁻¹ A at O(kDof) cost per
+  /// SO(3) block instead of two dense products).
+  template <class Derived>
+  void d_minus_congruence(const ManifoldState& y, Eigen::MatrixBase<Derived>& M) const {
+    static_assert(Derived::RowsAtCompileTime == kDof && Derived::ColsAtCompileTime == kDof,
+                  "M must be kDof x kDof");
+    d_minus_congruence_impl(y, M, std::index_sequence_for<Tags...>{});
+  }
+  /// v ← Aᵀ v with A = d_minus_d_x(y) (vector-space blocks untouched).
+  template <class Derived>
+  void d_minus_transpose_times(const ManifoldState& y, Eigen::MatrixBase<Derived>& v) const {
+    static_assert(Derived::RowsAtCompileTime == kDof && Derived::ColsAtCompileTime == 1,
+                  "v must be a kDof vector");
+    d_minus_transpose_impl(y, v, std::index_sequence_for<Tags...>{});
   }
 
   /// The same state with another scalar type (e.g. to seed ceres::Jet).
@@ -181,6 +267,62 @@ class ManifoldState {
           Tags::Manifold::template d_minus_d_x<Scalar>(std::get<I>(values_),
                                                        std::get<I>(y.values_))),
      ...);
+  }
+  template <std::size_t... I>
+  void transport_impl(const Tangent& delta, Covariance& J, std::index_sequence<I...>) const {
+    ((J.template block<Tags::Manifold::kDof, Tags::Manifold::kDof>(offset<Tags>(), offset<Tags>()) =
+          Tags::Manifold::template transport<Scalar>(
+              std::get<I>(values_), delta.template segment<Tags::Manifold::kDof>(offset<Tags>()))),
+     ...);
+  }
+  template <class Derived, std::size_t... I>
+  void transport_cov_impl(const Tangent& delta, Eigen::MatrixBase<Derived>& P,
+                          std::index_sequence<I...>) const {
+    (transport_block<Tags, I>(delta, P), ...);
+  }
+  template <class Tag, std::size_t I, class Derived>
+  void transport_block(const Tangent& delta, Eigen::MatrixBase<Derived>& P) const {
+    using M = typename Tag::Manifold;
+    if constexpr (!detail::is_vector_space<M>::value) {
+      constexpr int o = offset<Tag>();
+      const Eigen::Matrix<Scalar, M::kDof, M::kDof> J = M::template transport<Scalar>(
+          std::get<I>(values_), delta.template segment<M::kDof>(o));
+      P.template middleRows<M::kDof>(o) = (J * P.template middleRows<M::kDof>(o)).eval();
+      P.template middleCols<M::kDof>(o) =
+          (P.template middleCols<M::kDof>(o) * J.transpose()).eval();
+    }
+  }
+  template <class Derived, std::size_t... I>
+  void d_minus_congruence_impl(const ManifoldState& y, Eigen::MatrixBase<Derived>& M,
+                               std::index_sequence<I...>) const {
+    (d_minus_congruence_block<Tags, I>(y, M), ...);
+  }
+  template <class Tag, std::size_t I, class Derived>
+  void d_minus_congruence_block(const ManifoldState& y, Eigen::MatrixBase<Derived>& M) const {
+    using Mf = typename Tag::Manifold;
+    if constexpr (!detail::is_vector_space<Mf>::value) {
+      constexpr int o = offset<Tag>();
+      const Eigen::Matrix<Scalar, Mf::kDof, Mf::kDof> A =
+          Mf::template d_minus_d_x<Scalar>(std::get<I>(values_), std::get<I>(y.values_));
+      M.template middleRows<Mf::kDof>(o) =
+          (A.transpose() * M.template middleRows<Mf::kDof>(o)).eval();
+      M.template middleCols<Mf::kDof>(o) = (M.template middleCols<Mf::kDof>(o) * A).eval();
+    }
+  }
+  template <class Derived, std::size_t... I>
+  void d_minus_transpose_impl(const ManifoldState& y, Eigen::MatrixBase<Derived>& v,
+                              std::index_sequence<I...>) const {
+    (d_minus_transpose_block<Tags, I>(y, v), ...);
+  }
+  template <class Tag, std::size_t I, class Derived>
+  void d_minus_transpose_block(const ManifoldState& y, Eigen::MatrixBase<Derived>& v) const {
+    using Mf = typename Tag::Manifold;
+    if constexpr (!detail::is_vector_space<Mf>::value) {
+      constexpr int o = offset<Tag>();
+      const Eigen::Matrix<Scalar, Mf::kDof, Mf::kDof> A =
+          Mf::template d_minus_d_x<Scalar>(std::get<I>(values_), std::get<I>(y.values_));
+      v.template segment<Mf::kDof>(o) = (A.transpose() * v.template segment<Mf::kDof>(o)).eval();
+    }
   }
   template <typename T, std::size_t... I>
   void cast_impl(Rebind<T>& out, std::index_sequence<I...>) const {

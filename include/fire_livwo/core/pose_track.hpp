@@ -2,6 +2,12 @@
 /// @file The IMU-rate pose track recorded during forward propagation: one knot per propagation
 /// step with the input that was held over it, so the pose at any time inside the step follows the
 /// same kinematics as the filter (FAST-LIO2's backward propagation uses exactly this).
+///
+/// Inside the step that starts at knot k (τ = t − t_k):
+///   R(t) = R_k·Exp(ω̂_k τ),   p(t) = p_k + v_k τ + ½ a_k τ²,   v(t) = v_k + a_k τ,   ω̂(t) = ω̂_k,
+/// so velocity_at() is the time derivative of pose_at().p and angular_rate_at() is the body rate
+/// of pose_at().R (R(t)ᵀṘ(t) = [ω̂_k]×). ω̂_k is the interval mean ½(ω₀ + ω₁) − b_g the filter
+/// integrated; it differs from the instantaneous rate by at most |ω̇|Δt/2 inside a step.
 
 #include <fire_livwo/core/so3.hpp>
 
@@ -32,6 +38,7 @@ struct TrackKnot {
   Vec3d v_G = Vec3d::Zero();        ///< velocity at t [m/s]
   Vec3d omega_I = Vec3d::Zero();    ///< bias-corrected angular rate held from t [rad/s]
   Vec3d acc_G = Vec3d::Zero();      ///< world acceleration R(a − b_a) + g held from t [m/s²]
+  Vec3d b_g = Vec3d::Zero();        ///< gyro bias omega_I was corrected with [rad/s]
 };
 
 /// Time-ordered knots; pose_at() evaluates the held-input kinematics between them.
@@ -41,6 +48,8 @@ class PoseTrack {
   void clear() { knots_.clear(); }
   /// Appends a knot; knots must come in non-decreasing time.
   void push_back(const TrackKnot& k) { knots_.push_back(k); }
+  /// Removes the last knot (requires a non-empty track).
+  void pop_back() { knots_.pop_back(); }
   /// True without knots.
   bool empty() const { return knots_.empty(); }
   /// Knots in time order.
@@ -63,6 +72,31 @@ class PoseTrack {
     const double tau = t - k.t;
     return Pose{k.R_G_I * so3::Exp(k.omega_I * tau),
                 k.p_G_I + k.v_G * tau + 0.5 * tau * tau * k.acc_G};
+  }
+
+  /// Velocity v_G of the IMU origin at time t [m/s]: v_k + a_k (t − t_k), the derivative of
+  /// pose_at(t).p (extrapolates outside the track). Requires a non-empty track.
+  ///
+  /// A factor at its own stamp t inside the scan (Doppler, paper eq. (8); wheel, eq. (12)) that
+  /// is evaluated at a filter iterate x (state at the scan end t_e) uses
+  ///   v_G(t) = x.v_G + (velocity_at(t) − velocity_at(t_e)),   ∂v_G(t)/∂δv_G = I,
+  /// i.e. the track supplies the motion between t and t_e, the iterate the end velocity.
+  Vec3d velocity_at(double t) const {
+    const TrackKnot& k = knots_[segment(t)];
+    return k.v_G + (t - k.t) * k.acc_G;
+  }
+
+  /// Bias-corrected angular rate ω̂ in I at time t [rad/s], as integrated by the filter (the
+  /// governing step's ω̂ = ½(ω₀ + ω₁) − b̂_g, with b̂_g the bias at propagation time). Paper
+  /// eqs. (7), (8) and (12) use this ω̂. Requires a non-empty track.
+  Vec3d angular_rate_at(double t) const { return knots_[segment(t)].omega_I; }
+
+  /// The same rate corrected with another gyro bias b_g (e.g. a filter iterate's):
+  /// ω̂ = ω_m − b_g = angular_rate_at(t) + b̂_g − b_g, hence ∂ω̂/∂b_g = −I (the Jacobian that
+  /// Doppler and wheel factors chain with ∂r/∂ω̂). Requires a non-empty track.
+  Vec3d angular_rate_at(double t, const Vec3d& b_g) const {
+    const TrackKnot& k = knots_[segment(t)];
+    return k.omega_I + k.b_g - b_g;
   }
 
  private:
