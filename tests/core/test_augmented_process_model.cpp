@@ -141,7 +141,7 @@ TEST(AugmentedProcessModel, ExtraVarianceGrowsAsRandomWalk) {
   EXPECT_LT((P_extra.diagonal() - expected).cwiseQuotient(expected).cwiseAbs().maxCoeff(), 1e-12)
       << P_extra.diagonal().transpose() << "\n" << expected.transpose();
   EXPECT_EQ((P_extra - Eigen::Matrix<double, n, n>(P_extra.diagonal().asDiagonal())).norm(), 0.0);
-  EXPECT_EQ(P.block<o, n>(0, o).norm(), 0.0);  // not coupled to the navigation part
+  EXPECT_EQ((P.block<o, n>(0, o).norm()), 0.0);  // not coupled to the navigation part
   // The growth is real: the inverse exposure variance went from 0.01 to 0.01 + 0.0004·2.
   EXPECT_GT(P(Aug::offset<inv_exposure>(), Aug::offset<inv_exposure>()), 0.1 * 0.1 * 1.05);
   // The extra states themselves do not move in prediction.
@@ -167,7 +167,8 @@ TEST(AugmentedProcessModel, NavigationPartIdenticalToThePlainModel) {
   const Aug::Covariance P0 = fl::initial_covariance(s0);
   fl::IteratedEskf<Aug> aug(initial_state(), P0);
   fl::IteratedEskf<NavState> plain(nav_part(initial_state()), P0.topLeftCorner<18, 18>());
-  fl::ImuPropagator prop_aug, prop_plain(fl::ImuProcessModel(noise()));
+  fl::ImuPropagator prop_aug;
+  fl::ImuPropagator prop_plain{fl::ImuProcessModel(noise())};
   prop_aug.reset(0.0, sample_at(0.0));
   prop_plain.reset(0.0, sample_at(0.0));
   for (int k = 1; k <= 300; ++k) {
