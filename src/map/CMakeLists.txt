@@ -1,5 +1,6 @@
-# map: the VoxelMap (header-only, Eigen + core).
-fire_livwo_add_module(map HEADER_ONLY DEPENDS fire_livwo::core)
+# map: the VoxelMap (header-only, Eigen + core; the point-to-plane variance formula is the one of
+# the header-only factors module).
+fire_livwo_add_module(map HEADER_ONLY DEPENDS fire_livwo::core fire_livwo::factors)
 
 # map_io: PCD export/import of the map through PCL (compiled; its header does not include PCL).
 if(FIRE_LIVWO_HAVE_PCL)

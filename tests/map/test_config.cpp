@@ -21,6 +21,12 @@ TEST(Config, DefaultsAreValidAndFollowThePaper) {
   EXPECT_NO_THROW(validate(c));
   EXPECT_DOUBLE_EQ(c.voxel_size_m, 0.5);  // paper §V-A
   EXPECT_EQ(c.max_layer, 2);
+  // Fit thresholds 5 / 10 / 20 points at 0.5 / 0.25 / 0.125 m (tests/map/test_planarity_rates).
+  EXPECT_EQ(c.min_points_to_fit_at(0), 5);
+  EXPECT_EQ(c.min_points_to_fit_at(1), 10);
+  EXPECT_EQ(c.min_points_to_fit_at(2), 20);
+  EXPECT_EQ(c.min_points_to_fit_at(8), c.max_points_per_node - 1);  // capped: every layer fits
+  EXPECT_DOUBLE_EQ(c.planarity_noise_k, 3.0);
   EXPECT_NO_THROW(LidarNoiseModel{}.validate());
   EXPECT_NO_THROW(RadarNoiseModel{}.validate());
 }
@@ -34,6 +40,11 @@ TEST(Config, EachBadKeyIsNamedWithItsValue) {
       {"max_layer", "-1", [](VoxelMapConfig& c) { c.max_layer = -1; }},
       {"min_points_to_fit", "2", [](VoxelMapConfig& c) { c.min_points_to_fit = 2; }},
       {"refit_every_points", "0", [](VoxelMapConfig& c) { c.refit_every_points = 0; }},
+      {"fit_points_growth_per_layer", "0.5",
+       [](VoxelMapConfig& c) { c.fit_points_growth_per_layer = 0.5; }},
+      {"fit_points_growth_per_layer", "nan",
+       [nan](VoxelMapConfig& c) { c.fit_points_growth_per_layer = nan; }},
+      {"planarity_noise_k", "-1", [](VoxelMapConfig& c) { c.planarity_noise_k = -1.0; }},
       {"max_points_per_node", "5", [](VoxelMapConfig& c) { c.max_points_per_node = 5; }},
       {"planarity_max_min_eigenvalue_m2", "0",
        [](VoxelMapConfig& c) { c.planarity_max_min_eigenvalue_m2 = 0.0; }},

@@ -96,10 +96,13 @@ TEST(PointNoise, PosePropagationMatchesMonteCarlo) {
     const Eigen::Matrix3d R = pose.R_G_I * so3::Exp(Eigen::Vector3d(e.head<3>()));  // R ⊞ δθ
     s.push_back(R * (pose.R_I_S * ps + pose.p_I_S) + pose.p_G_I + e.tail<3>());
   }
-  EXPECT_LT(whitened_error(m.cov_G, sample_cov(s)), 0.06);
-  // Ignoring the pose term would be far off (the test can fail).
+  EXPECT_LT(whitened_error(m.total_covariance(), sample_cov(s)), 0.06);
+  // The two parts are kept apart: cov_G is the sensor noise alone, cov_pose_G the pose term.
   const Eigen::Matrix3d R_G_S = pose.R_G_I * pose.R_I_S;
-  EXPECT_GT(whitened_error(R_G_S * cov_S * R_G_S.transpose(), sample_cov(s)), 0.5);
+  EXPECT_TRUE(m.cov_G.isApprox(R_G_S * cov_S * R_G_S.transpose(), 1e-12));
+  EXPECT_GT(m.cov_pose_G.trace(), 0.0);
+  // Ignoring the pose term would be far off (the test can fail).
+  EXPECT_GT(whitened_error(m.cov_G, sample_cov(s)), 0.5);
 }
 
 }  // namespace

@@ -8,6 +8,11 @@
 /// with the eigenvector derivative (VoxelMap eq. 9–11)
 ///   ∂n/∂p_i = Σ_{m=1,2} u_m (p_i − q)ᵀ (u_m u0ᵀ + u0 u_mᵀ) / (N (λ0 − λ_m)).
 /// The normal error lies in the tangent plane of n, so Σ_{n,q} has rank 5.
+///
+/// The point covariances C_i fed to the fit are the SENSOR noise only: the error of the scan pose
+/// is common to every point of a scan, so it neither averages down with N (Σ_i C_i / N² would
+/// divide it by N) nor says anything about whether the points are planar. The map carries it once
+/// per plane in Plane::pose_covariance (see voxel_map.hpp and docs/map.md).
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -31,31 +36,48 @@ struct Plane {
   double radius_m = 0.0;  ///< √λ2, the in-plane extent used by the match gate (m)
   int num_points = 0;     ///< points in the fit
   bool is_plane = false;  ///< planarity test passed; covariance is only computed if true
-  PlaneCovariance covariance = PlaneCovariance::Zero();   ///< Σ_{n,q}, order (n, q)
+  PlaneCovariance covariance = PlaneCovariance::Zero();   ///< Σ_{n,q}, order (n, q), sensor noise
+  /// Scan-pose part of the plane's position covariance (m², frame G): the mean over the plane's
+  /// points of J Σ_pose Jᵀ (point_noise.hpp). Counted once, not divided by the point count: the
+  /// points of one scan share their pose error. Added to nᵀ Σ_p n in the distance variance.
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< λ0 ≤ λ1 ≤ λ2 of A (m²)
   Eigen::Vector3d axis_mid = Eigen::Vector3d::UnitY();    ///< in-plane axis of λ1
   Eigen::Vector3d axis_max = Eigen::Vector3d::UnitX();    ///< in-plane axis of λ2
 };
 
-/// Planarity test of a fit: λ0 < `max_min_eigenvalue_m2` (VoxelMap's planer_threshold), and the
-/// points are not (near) collinear: λ1 > `kMinMidToMinRatio`·λ0. Without the second condition two
-/// eigenvalues near zero make ∂n/∂p (∝ 1/(λ0 − λ1)) blow up and the normal is arbitrary.
+/// Planarity test of a fit: the points are not (near) collinear, λ1 > `kMinMidToMinRatio`·λ0.
+/// Without it two eigenvalues near zero make ∂n/∂p (∝ 1/(λ0 − λ1)) blow up and the normal is
+/// arbitrary.
 inline constexpr double kMinMidToMinRatio = 3.0;
 
+/// The planarity conditions of fit_plane(); a condition whose factor is 0 is off.
+struct PlanarityTest {
+  /// Absolute bound λ0 < this (m²): VoxelMap's `planer_threshold`. Kept as an upper bound only:
+  /// at 0.125–0.25 m nodes any cloud has λ0 below 0.0025 m² (a uniform cube of edge L has
+  /// λ ≈ L²/12), so on its own it accepts smoke as planes.
+  double max_min_eigenvalue_m2 = 0.0025;
+  /// Noise-relative bound λ0 < k · mean_i(u0ᵀ C_i u0): the spread along the normal is explained by
+  /// the points' own sensor noise along it. For a true plane N·λ0 / mean σ² is ≈ χ²(N−3), so
+  /// k = 3 keeps ≥ 98 % of planes from 6 points on, while a random cloud's λ0 stays a fixed
+  /// fraction of L² (docs/map.md has the measured rates). 0 disables.
+  double min_eigenvalue_noise_k = 0.0;
+  /// λ1 > ratio · mean_i(u1ᵀ C_i u1) (0 disables): the in-plane spread along u1 must be resolved
+  /// above the points' own noise along u1. Without it a single LiDAR ring crossing a node at
+  /// grazing incidence passes: its points span the ring tangent and, through the range noise, the
+  /// ray direction, so the "plane" contains the ray and its normal is tilted by the elevation
+  /// angle (seen in the corridor test of tests/detect/: 10–15° tilted floor normals that invent
+  /// constraints along a featureless corridor).
+  double min_mid_to_noise_ratio = 0.0;
+};
+
 /// Fits a plane to `points[0..count)` (any type with members `p_G`, an Eigen::Vector3d, and
-/// `cov_G`, an Eigen::Matrix3d or detail::CompactCovariance — MapPoint and the map's stored points)
-/// and, when it is planar, propagates the point covariances into Σ_{n,q}. Needs count ≥ 3; with
-/// fewer points the result has is_plane = false.
-///
-/// `min_mid_to_noise_ratio` (0 disables it) adds a third planarity condition: the in-plane spread
-/// along u1 must be resolved above the points' own noise along u1, λ1 > ratio · mean(u1ᵀ C_i u1).
-/// Without it a single LiDAR ring crossing a node at grazing incidence passes: its points span the
-/// ring tangent and, through the range noise, the ray direction, so the "plane" contains the ray
-/// and its normal is tilted by the elevation angle (seen in the corridor test of tests/detect/:
-/// 10–15° tilted floor normals that invent constraints along a featureless corridor).
+/// `cov_G`, an Eigen::Matrix3d or detail::CompactCovariance — MapPoint and the map's stored points;
+/// cov_G is the sensor noise, see the file comment) and, when `test` passes, propagates the point
+/// covariances into Σ_{n,q}. Needs count ≥ 3; with fewer points the result has is_plane = false.
+/// pose_covariance is left zero (the map fills it).
 template <typename Point>
-inline Plane fit_plane(const Point* points, std::size_t count, double max_min_eigenvalue_m2,
-                       double min_mid_to_noise_ratio = 0.0) {
+inline Plane fit_plane(const Point* points, std::size_t count, const PlanarityTest& test) {
   Plane plane;
   plane.num_points = static_cast<int>(count);
   if (count < 3) return plane;
@@ -80,16 +102,24 @@ inline Plane fit_plane(const Point* points, std::size_t count, double max_min_ei
   plane.axis_max = U.col(2);
   plane.eigenvalues = lambda;
   plane.radius_m = std::sqrt(std::max(lambda(2), 0.0));
-  plane.is_plane = es.info() == Eigen::Success && lambda(0) < max_min_eigenvalue_m2 &&
+  plane.is_plane = es.info() == Eigen::Success && lambda(0) < test.max_min_eigenvalue_m2 &&
                    lambda(1) > kMinMidToMinRatio * std::max(lambda(0), 0.0) &&
                    lambda(1) - lambda(0) > 1e-14;
-  if (plane.is_plane && min_mid_to_noise_ratio > 0.0) {
-    const Eigen::Vector3d u1 = U.col(1);
-    double noise_u1 = 0.0;
+  if (plane.is_plane && (test.min_eigenvalue_noise_k > 0.0 || test.min_mid_to_noise_ratio > 0.0)) {
+    // Mean sensor variance of the points along the normal and along the second axis.
+    const Eigen::Vector3d u0 = U.col(0), u1 = U.col(1);
+    double noise_u0 = 0.0, noise_u1 = 0.0;
     for (std::size_t i = 0; i < count; ++i) {
-      noise_u1 += u1.dot(detail::as_matrix(points[i].cov_G) * u1);
+      const Eigen::Matrix3d C = detail::as_matrix(points[i].cov_G);
+      noise_u0 += u0.dot(C * u0);
+      noise_u1 += u1.dot(C * u1);
     }
-    plane.is_plane = lambda(1) > min_mid_to_noise_ratio * noise_u1 * inv_n;
+    if (test.min_eigenvalue_noise_k > 0.0) {
+      plane.is_plane = lambda(0) < test.min_eigenvalue_noise_k * noise_u0 * inv_n;
+    }
+    if (plane.is_plane && test.min_mid_to_noise_ratio > 0.0) {
+      plane.is_plane = lambda(1) > test.min_mid_to_noise_ratio * noise_u1 * inv_n;
+    }
   }
   if (!plane.is_plane) return plane;
 
@@ -116,6 +146,17 @@ inline Plane fit_plane(const Point* points, std::size_t count, double max_min_ei
   plane.covariance.bottomLeftCorner<3, 3>() = (S_nq * inv_n).transpose();
   plane.covariance.bottomRightCorner<3, 3>() = S_qq * (inv_n * inv_n);
   return plane;
+}
+
+/// fit_plane() with the absolute λ0 bound and the λ1-to-noise ratio only (no noise-relative λ0
+/// test), the conditions before PlanarityTest::min_eigenvalue_noise_k existed.
+template <typename Point>
+inline Plane fit_plane(const Point* points, std::size_t count, double max_min_eigenvalue_m2,
+                       double min_mid_to_noise_ratio = 0.0) {
+  PlanarityTest test;
+  test.max_min_eigenvalue_m2 = max_min_eigenvalue_m2;
+  test.min_mid_to_noise_ratio = min_mid_to_noise_ratio;
+  return fit_plane(points, count, test);
 }
 
 }  // namespace fire_livwo

@@ -7,6 +7,8 @@
 /// the world point p_G = R_G_I (R_I_S p_S + p_I_S) + p_G_I adds the uncertainty of the body pose
 /// (right perturbation R_G_I ⊞ δθ = R_G_I·Exp(δθ), docs/conventions.md):
 ///   Σ_G = R_G_S Σ_S R_G_Sᵀ + J Σ_pose Jᵀ,  J = [−R_G_I [p_I]×,  I₃]   (pose error order (δθ, δp)).
+/// to_world() keeps the two terms apart (MapPoint::cov_G, MapPoint::cov_pose_G): the first is
+/// independent between points, the second common to every point of the scan.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -101,7 +103,8 @@ struct ScanPose {
 };
 
 /// World-frame point and covariance of a sensor-frame point `p_S` with sensor covariance `cov_S`
-/// taken at `pose` (see the file comment for the propagation).
+/// taken at `pose` (see the file comment for the propagation): cov_G = R_G_S Σ_S R_G_Sᵀ (sensor
+/// only), cov_pose_G = J Σ_pose Jᵀ.
 inline MapPoint to_world(const Eigen::Vector3d& p_S, const Eigen::Matrix3d& cov_S,
                          const ScanPose& pose, PointSource source) {
   const Eigen::Vector3d p_I = pose.R_I_S * p_S + pose.p_I_S;
@@ -112,7 +115,8 @@ inline MapPoint to_world(const Eigen::Vector3d& p_S, const Eigen::Matrix3d& cov_
   Eigen::Matrix<double, 3, 6> J;
   J.leftCols<3>() = -pose.R_G_I * so3::hat(p_I);
   J.rightCols<3>().setIdentity();
-  m.cov_G = R_G_S * cov_S * R_G_S.transpose() + J * pose.cov_pose * J.transpose();
+  m.cov_G = R_G_S * cov_S * R_G_S.transpose();
+  m.cov_pose_G = J * pose.cov_pose * J.transpose();
   return m;
 }
 

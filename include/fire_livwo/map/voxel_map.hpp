@@ -5,7 +5,8 @@
 /// Root voxels live in a hash map keyed by their integer coordinates (voxel_key.hpp). Each holds an
 /// octree that splits a node while its points are not planar (down to max_layer); planar leaves
 /// carry a plane Π = (n, q, Σ_{n,q}) refitted every refit_every_points new points and frozen at
-/// max_points_per_node. find_plane() associates a point with the most likely plane of its root
+/// max_points_per_node. Points keep their sensor-only covariance for the fit; the scan-pose term
+/// is summed per node and carried once per plane (Plane::pose_covariance). find_plane() associates a point with the most likely plane of its root
 /// voxel, or — when none passes the gate — of the neighbouring voxels across the faces it is close
 /// to. update_local_map() keeps memory bounded by dropping voxels far from the robot.
 ///
@@ -121,7 +122,8 @@ class VoxelMap {
 
   /// Inserts a sensor-frame scan: each point p_S gets the covariance of `noise` (LidarNoiseModel
   /// or RadarNoiseModel, which also sets the source tag), is moved into G with `pose` and its
-  /// covariance propagated (point_noise.hpp). Non-finite points and points closer than
+  /// covariance propagated (point_noise.hpp): the sensor part is stored with the point, the pose
+  /// part (pose.cov_pose) is carried once by the plane the point ends up in. Non-finite points and points closer than
   /// min_range_m are dropped and counted. One batch, as insert(const MapPoint*, std::size_t).
   template <typename NoiseModel>
   InsertResult insert_scan(const Eigen::Vector3d* points_S, std::size_t count,
@@ -222,9 +224,10 @@ class VoxelMap {
     return true;
   }
 
-  /// Nearest-plane query for a MapPoint; see find_plane(const Eigen::Vector3d&, ...).
+  /// Nearest-plane query for a MapPoint, gated with its total covariance (sensor + pose term);
+  /// see find_plane(const Eigen::Vector3d&, ...).
   bool find_plane(const MapPoint& point, PlaneMatch& match) const {
-    return find_plane(point.p_G, point.cov_G, match);
+    return find_plane(point.p_G, point.total_covariance(), match);
   }
 
   /// Sliding local map. When the robot at `p_G_robot` is farther than slide_threshold_m from the
@@ -268,7 +271,7 @@ class VoxelMap {
   /// Makes room for about `points` points (node pool and voxel table), so that building a map of
   /// known size does not reallocate. Optional.
   void reserve(std::size_t points) {
-    const std::size_t per_node = static_cast<std::size_t>(config_.min_points_to_fit) + 1;
+    const std::size_t per_node = static_cast<std::size_t>(config_.min_points_to_fit_at(0)) + 1;
     nodes_.reserve(nodes_.size() + points / per_node + 16);
     roots_.reserve(roots_.size() + points / per_node + 16);
   }
@@ -348,6 +351,7 @@ class VoxelMap {
     match.normal = best.plane->normal;
     match.center = best.plane->center;
     match.plane_covariance = best.plane->covariance;
+    match.plane_pose_covariance = best.plane->pose_covariance;
     match.distance_m = best.distance_m;
     match.sigma_sq_m2 = best.sigma_sq_m2;
     match.likelihood = best.likelihood;
@@ -404,7 +408,7 @@ class VoxelMap {
   /// settle(). Frozen or full leaves refuse it (skipped_frozen).
   InsertResult place(const MapPoint& point) {
     InsertResult r;
-    if (!point.p_G.allFinite() || !point.cov_G.allFinite()) {
+    if (!point.p_G.allFinite() || !point.cov_G.allFinite() || !point.cov_pose_G.allFinite()) {
       ++r.dropped_non_finite;
       return r;
     }
@@ -432,6 +436,7 @@ class VoxelMap {
     }
     n.points.push_back(
         detail::StoredPoint{point.p_G, detail::CompactCovariance::from(point.cov_G), point.source});
+    if (config_.carry_pose_covariance) n.pose_cov_sum += point.cov_pose_G;
     ++n.new_points;
     if (!n.queued) {
       n.queued = true;
@@ -451,7 +456,7 @@ class VoxelMap {
     const auto count = static_cast<int>(n.points.size());
     const bool due = n.fitted ? (n.new_points >= config_.refit_every_points ||
                                  count >= config_.max_points_per_node)
-                              : count > config_.min_points_to_fit;
+                              : count > config_.min_points_to_fit_at(n.layer);
     if (due) refit(idx);
     freeze_if_full(idx);
   }
@@ -475,8 +480,11 @@ class VoxelMap {
 
   void refit(detail::NodeIndex idx) {
     detail::OctreeNode& n = node(idx);
-    n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity_max_min_eigenvalue_m2,
-                        config_.planarity_min_mid_to_noise_ratio);
+    n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity());
+    if (n.plane.is_plane && !n.points.empty()) {
+      // The mean pose term, not divided by N: the points share their scans' pose errors.
+      n.plane.pose_covariance = n.pose_cov_sum / static_cast<double>(n.points.size());
+    }
     n.fitted = true;
     n.new_points = 0;
     if (!n.plane.is_plane && n.layer < config_.max_layer) split(idx);
@@ -490,15 +498,24 @@ class VoxelMap {
     pts.swap(node(idx).points);
     node(idx).split = true;
     node(idx).plane.is_plane = false;
+    // The per-point pose terms are not stored: each child inherits the parent's mean pose term
+    // for the points it receives (the pose term varies little across one voxel).
+    const Eigen::Matrix3d pose_mean =
+        pts.empty() ? Eigen::Matrix3d::Zero()
+                    : Eigen::Matrix3d(node(idx).pose_cov_sum / static_cast<double>(pts.size()));
+    node(idx).pose_cov_sum.setZero();
     for (const auto& p : pts) {
       const detail::NodeIndex c = child_of(idx, node(idx).octant_of(p.p_G));
       node(c).points.push_back(p);
+      node(c).pose_cov_sum += pose_mean;
       ++node(c).new_points;
     }
     for (std::size_t o = 0; o < 8; ++o) {
       const detail::NodeIndex c = node(idx).children[o];
       if (c == detail::kNoNode) continue;
-      if (static_cast<int>(node(c).points.size()) > config_.min_points_to_fit) refit(c);
+      if (static_cast<int>(node(c).points.size()) > config_.min_points_to_fit_at(node(c).layer)) {
+        refit(c);
+      }
       freeze_if_full(c);
     }
   }

@@ -2,9 +2,12 @@
 /// @file Configuration of the VoxelMap, with units in the key names and a validation function.
 ///
 /// Defaults follow the paper (§V-A: root voxel 0.5 m) and FAST-LIVO2's avia.yaml / VoxelMap
-/// (max_layer 2, 5 points to initialise a node, refit every 5 points, freeze at 50, λ0 < 0.0025 m²,
-/// 3σ gate, local map of ±100 voxels moved every 8 m); see docs/map.md.
+/// (max_layer 2, 5 points to initialise a root node, refit every 5 points, freeze at 50,
+/// λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved every 8 m), with a planarity test
+/// relative to the sensor noise and more points at finer layers (ours, measured in
+/// tests/map/test_planarity_rates.cpp); see docs/map.md.
 
+#include <algorithm>
 #include <cmath>
 
 #include <fire_livwo/core/detail/require.hpp>
@@ -18,14 +21,26 @@ struct VoxelMapConfig {
   double voxel_size_m = 0.5;
   /// Deepest octree layer (0 = root only). 2 gives 0.5 / 0.25 / 0.125 m nodes.
   int max_layer = 2;
-  /// A node is first fitted (plane test, split) when it holds more than this many points.
+  /// A root node (layer 0) is first fitted (plane test, split) when it holds more than this many
+  /// points; a node of layer l needs more than min_points_to_fit · fit_points_growth_per_layer^l
+  /// (rounded down): see min_points_to_fit_at().
   int min_points_to_fit = 5;
+  /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
+  /// VoxelMap). Default 2 gives 5 / 10 / 20 at 0.5 / 0.25 / 0.125 m: a 0.125 m node fitted from 6
+  /// random points passes the planarity test 55 % of the time, from 21 points 2 %
+  /// (tests/map/test_planarity_rates.cpp).
+  double fit_points_growth_per_layer = 2.0;
   /// A fitted node is refitted after this many new points (incremental refit).
   int refit_every_points = 5;
   /// A node freezes (stops accepting points, plane fixed) when it holds this many points.
   int max_points_per_node = 50;
-  /// Planarity: λ0 (variance along the normal) below this (m²).
+  /// Planarity: λ0 (variance along the normal) below this (m²). An upper bound only: the
+  /// noise-relative test below is the one that separates planes from clouds.
   double planarity_max_min_eigenvalue_m2 = 0.0025;
+  /// Planarity: λ0 below this factor times the points' mean sensor variance along the normal,
+  /// mean_i(u0ᵀ C_i u0) (unit-free; ≈ χ²(N−3)/N for a true plane, so 3 keeps ≥ 98 % of resolvable
+  /// planes). 0 disables (absolute test only).
+  double planarity_noise_k = 3.0;
   /// Planarity: the in-plane spread λ1 must exceed this times the mean point variance along the
   /// same axis (the plane's second axis is geometry, not range noise; see fit_plane()). 0 disables.
   double planarity_min_mid_to_noise_ratio = 4.0;
@@ -48,8 +63,30 @@ struct VoxelMapConfig {
   /// keys far from integer overflow).
   double max_abs_coordinate_m = 1.0e6;
 
+  /// Carry the scan-pose covariance of a plane's points once per plane (Plane::pose_covariance,
+  /// added to the distance variance σ²). false drops it: planes then carry the sensor noise only.
+  bool carry_pose_covariance = true;
+
   /// The match gate these settings describe.
   MatchGate gate() const { return MatchGate{gate_sigma_k, gate_radius_k}; }
+
+  /// The planarity test these settings describe.
+  PlanarityTest planarity() const {
+    PlanarityTest t;
+    t.max_min_eigenvalue_m2 = planarity_max_min_eigenvalue_m2;
+    t.min_eigenvalue_noise_k = planarity_noise_k;
+    t.min_mid_to_noise_ratio = planarity_min_mid_to_noise_ratio;
+    return t;
+  }
+
+  /// Fit threshold of an octree layer: a node of `layer` is fitted when it holds more points than
+  /// this, min_points_to_fit · fit_points_growth_per_layer^layer (rounded down), at most
+  /// max_points_per_node − 1 so that every layer can fit before it freezes.
+  int min_points_to_fit_at(int layer) const {
+    const double n = std::floor(static_cast<double>(min_points_to_fit) *
+                                std::pow(fit_points_growth_per_layer, layer));
+    return static_cast<int>(std::min(n, static_cast<double>(max_points_per_node - 1)));
+  }
 };
 
 /// Throws std::invalid_argument naming the offending key and its value
@@ -63,6 +100,10 @@ inline void validate(const VoxelMapConfig& c) {
                   "must be in [0, 8]");
   detail::require(c.min_points_to_fit >= 3, kOwner, "min_points_to_fit", c.min_points_to_fit,
                   "must be >= 3");
+  detail::require(std::isfinite(c.fit_points_growth_per_layer) &&
+                      c.fit_points_growth_per_layer >= 1.0 && c.fit_points_growth_per_layer <= 16.0,
+                  kOwner, "fit_points_growth_per_layer", c.fit_points_growth_per_layer,
+                  "must be in [1, 16]");
   detail::require(c.refit_every_points >= 1, kOwner, "refit_every_points", c.refit_every_points,
                   "must be >= 1");
   detail::require(c.max_points_per_node > c.min_points_to_fit, kOwner, "max_points_per_node",
@@ -70,6 +111,8 @@ inline void validate(const VoxelMapConfig& c) {
   detail::require(positive(c.planarity_max_min_eigenvalue_m2), kOwner,
                   "planarity_max_min_eigenvalue_m2", c.planarity_max_min_eigenvalue_m2,
                   "must be finite and > 0");
+  detail::require(std::isfinite(c.planarity_noise_k) && c.planarity_noise_k >= 0.0, kOwner,
+                  "planarity_noise_k", c.planarity_noise_k, "must be finite and >= 0");
   detail::require(std::isfinite(c.planarity_min_mid_to_noise_ratio) &&
                       c.planarity_min_mid_to_noise_ratio >= 0.0,
                   kOwner, "planarity_min_mid_to_noise_ratio", c.planarity_min_mid_to_noise_ratio,

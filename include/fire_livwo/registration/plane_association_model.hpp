@@ -5,15 +5,17 @@
 /// PointToPlaneFactor. It has the measurement-model signature of IteratedEskf::update(), so the
 /// same object also serves a filter.
 ///
-/// Gate covariance: the point's noise rotated into the target frame plus a pose term that widens
-/// the gate while the estimate is still uncertain (annealed by the caller),
-///   Σ_gate = R Σ_S Rᵀ + J P_gate Jᵀ,  J = [−R[ˢp]×, I]   (right perturbation, order (δθ, δp)).
-/// Residual weight: σ² = J_nq Σ_nq J_nqᵀ + nᵀ R Σ_S Rᵀ n (point_to_plane_variance(), no pose term).
+/// The association is the library's one, associate_point_to_plane() (map/point_plane_association.hpp):
+/// gate covariance the point's noise rotated into the target frame plus, in the wide-search phase,
+/// a pose term that widens the gate while the estimate is still uncertain (annealed by the caller),
+///   Σ_gate = R Σ_S Rᵀ + J P_gate Jᵀ,  J = [−R[ˢp]×, I]   (right perturbation, order (δθ, δp));
+/// residual weight σ² = J_nq Σ_nq J_nqᵀ + nᵀ (R Σ_S Rᵀ + Σ_pose,Π) n (no current pose term).
 
 #include <fire_livwo/core/information_accumulator.hpp>
 #include <fire_livwo/core/navigation_state.hpp>
 #include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/factors/point_to_plane_factor.hpp>
+#include <fire_livwo/map/point_plane_association.hpp>
 #include <fire_livwo/map/voxel_map.hpp>
 
 #include <Eigen/Core>
@@ -38,55 +40,37 @@ class PlaneAssociationModel {
 
   /// Pose covariance (δθ [rad], δp [m]) added to the association gate; zero for the sensor noise
   /// alone.
-  /// While it is non-zero and `max_search_m` > 0, each point searches every voxel within 3σ of
-  /// that uncertainty (capped at `max_search_m` metres), VoxelMap::find_plane_within; otherwise
-  /// the ordinary find_plane() (home voxel and neighbour fallback).
+  /// While it is non-zero and `max_search_m` > 0, each point's gate is widened by it and the point
+  /// searches every voxel within 3σ of that uncertainty (capped at `max_search_m` metres),
+  /// VoxelMap::find_plane_within; otherwise the ordinary find_plane() (home voxel and neighbour
+  /// fallback) with the sensor noise alone.
   void set_gate_pose_covariance(const Eigen::Matrix<double, 6, 6>& P, double max_search_m = 1.0) {
     P_gate_ = P;
     max_search_m_ = max_search_m;
   }
 
-  /// Measurement-model hook: associates every point at iterate x and accumulates its factor.
+  /// Measurement-model hook: associates every point at iterate x (associate_point_to_plane(),
+  /// map/point_plane_association.hpp) and accumulates its factor.
   void accumulate(const State& x, int /*iteration*/, InformationAccumulator<State>& acc) {
     const Mat3d& R = x.template get<nav::R_G_I>();
     const Vec3d& t = x.template get<nav::p_G_I>();
-    const Mat3d P_rr = P_gate_.topLeftCorner<3, 3>();
-    const Mat3d P_rp = P_gate_.topRightCorner<3, 3>();
-    const Mat3d P_pp = P_gate_.bottomRightCorner<3, 3>();
-    const bool widen = !P_gate_.isZero(0.0);
+    // The pose term widens the gate only together with the wide search (the fine phase gates
+    // with the sensor noise alone).
+    const bool widen = max_search_m_ > 0.0 && !P_gate_.isZero(0.0);
+    const Eigen::Matrix<double, 6, 6> P =
+        widen ? P_gate_ : Eigen::Matrix<double, 6, 6>::Zero().eval();
+    PointPlaneAssociationOptions options;
+    options.max_search_m = widen ? max_search_m_ : 0.0;
     matched_ = 0;
     sum_sq_m2_ = 0.0;
-    PlaneMatch match;
+    PointPlaneAssociation a;
     const std::size_t n = p_S_->size();
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3d& ps = (*p_S_)[i];
-      const Vec3d p_T = R * ps + t;
-      const Mat3d cov_meas = R * (*cov_S_)[i] * R.transpose();
-      Mat3d cov_gate = cov_meas;
-      if (widen && max_search_m_ > 0.0) {
-        const Mat3d A = -R * so3::hat(ps);  // ∂p_T/∂δθ
-        const Mat3d AP_rp = A * P_rp;
-        cov_gate += A * P_rr * A.transpose() + AP_rp + AP_rp.transpose() + P_pp;
-      }
-      bool found = false;
-      if (widen && max_search_m_ > 0.0) {
-        // Search as far as the pose uncertainty can move the point (3σ), at most max_search_m_.
-        const double r =
-            std::min(3.0 * std::sqrt((cov_gate - cov_meas).diagonal().maxCoeff()), max_search_m_);
-        found = map_->find_plane_within(p_T, cov_gate, r, match);
-      } else {
-        found = map_->find_plane(p_T, cov_gate, match);
-      }
-      if (!found) continue;
-      const double n_norm = match.normal.norm();
-      if (!(std::abs(n_norm - 1.0) < 1e-3)) continue;
-      const Vec3d nrm = match.normal / n_norm;
-      const double var =
-          point_to_plane_variance(nrm, match.center, match.plane_covariance, p_T, cov_meas);
-      if (!(var > 0.0) || !std::isfinite(var)) continue;
-      if (acc.add(PointToPlaneFactor(ps, nrm, match.center, std::sqrt(var)), x)) {
+      if (!associate_point_to_plane(*map_, ps, (*cov_S_)[i], R, t, P, options, a)) continue;
+      if (acc.add(PointToPlaneFactor(ps, a.normal_G, a.center_G, a.sigma_m), x)) {
         ++matched_;
-        sum_sq_m2_ += match.distance_m * match.distance_m;
+        sum_sq_m2_ += a.distance_m * a.distance_m;
       }
     }
   }

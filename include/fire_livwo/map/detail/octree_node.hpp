@@ -13,10 +13,11 @@
 namespace fire_livwo {
 namespace detail {
 
-/// A map point as a node stores it: double position, float covariance, source (56 bytes).
+/// A map point as a node stores it: double position, float sensor-noise covariance, source
+/// (56 bytes).
 struct StoredPoint {
   Eigen::Vector3d p_G;      ///< position in G (m)
-  CompactCovariance cov_G;  ///< position covariance in G (m²)
+  CompactCovariance cov_G;  ///< sensor-noise covariance in G (m²), MapPoint::cov_G
   PointSource source;       ///< sensor that measured it
 };
 
@@ -43,6 +44,9 @@ struct OctreeNode {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< node centre (m)
   double half_size_m = 0.0;                          ///< half the node edge (m)
   std::vector<StoredPoint> points;                   ///< points of a leaf (empty once split)
+  /// Σ over the leaf's points of their scan-pose covariance J Σ_pose Jᵀ (m²); its mean becomes
+  /// Plane::pose_covariance. One sum per node instead of a second covariance per point.
+  Eigen::Matrix3d pose_cov_sum = Eigen::Matrix3d::Zero();
   Plane plane;                                       ///< latest fit (is_plane tells if usable)
 
   /// Octant (0..7) of `p` relative to the node centre: bit 2 = x, bit 1 = y, bit 0 = z above.
