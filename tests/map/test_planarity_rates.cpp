@@ -32,7 +32,7 @@ Rates measure(const PlanarityTest& test, double leaf_m, int n_points, int trials
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
-  const auto in_leaf = [&] {
+  const auto in_leaf = [&]() -> Eigen::Vector3d {
     return Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5) * leaf_m;
   };
   int random_ok = 0, plane_ok = 0;
@@ -83,7 +83,7 @@ class PlanarityRates : public ::testing::Test {
   int points_at(int layer) const { return cfg_.min_points_to_fit_at(layer) + 1; }
 };
 
-// Measured (seeds as below): ours random 12.8 %, planes 94 %; absolute only random 31 %.
+// Measured (seeds as below): ours random 13.5 %, planes 94.2 %; absolute only random 29.9 %.
 TEST_F(PlanarityRates, RootNodes) {
   ASSERT_EQ(points_at(0), 6);
   const Rates r = measure(ours_, 0.5, points_at(0), kTrials, 1);
@@ -95,9 +95,9 @@ TEST_F(PlanarityRates, RootNodes) {
   EXPECT_GT(r.plane, a.plane - 0.01);     // without losing planes
 }
 
-// Measured: ours random 9 %, planes 82 % (11 points); at 21 points random 0.8 %, planes 93 %.
-// With 6 points (VoxelMap's count at every layer) the absolute test accepts ~51 % of clouds and
-// ours ~36 %: hence more points at finer layers.
+// Measured: ours random 10.5 %, planes 83.1 % (11 points); at 21 points random 0.8 %, planes
+// 93.5 %. With 6 points (VoxelMap's count at every layer) the absolute test accepts 51.7 % of
+// clouds and ours 36.6 %: hence more points at finer layers.
 TEST_F(PlanarityRates, HalfMetreSplitNodes) {
   ASSERT_EQ(points_at(1), 11);
   const Rates r = measure(ours_, 0.25, points_at(1), kTrials, 2);
@@ -112,9 +112,9 @@ TEST_F(PlanarityRates, HalfMetreSplitNodes) {
   EXPECT_GT(r21.plane, 0.90);
 }
 
-// Measured: ours random 0.7 %, planes 31 % (21 points): a 0.125 m patch beyond ~15 m is not
+// Measured: ours random 0.8 %, planes 32.4 % (21 points): a 0.125 m patch beyond ~15 m is not
 // resolvable against 0.05° bearing noise (λ1 is below 4× the noise along u1), and the test says
-// so instead of accepting it; with 6 points 15 % of clouds pass against 18 % of planes.
+// so instead of accepting it; with 6 points 14.2 % of clouds pass against 16.1 % of planes.
 TEST_F(PlanarityRates, QuarterMetreSplitNodes) {
   ASSERT_EQ(points_at(2), 21);
   const Rates r = measure(ours_, 0.125, points_at(2), kTrials, 4);

@@ -23,7 +23,9 @@ enum class PlaneResidualSource : unsigned char { kLidar = 0, kRadar = 1 };
 
 /// Variance (m²) of the distance d = nᵀ(p − q) of a point p with covariance Σ_p (frame G) to a
 /// plane (n, q) with 6×6 covariance Σ_{n,q} over (n, q):  σ² = J Σ_{n,q} Jᵀ + nᵀ Σ_p n,
-/// J = [(p − q)ᵀ, −nᵀ] (VoxelMap, Yuan et al. 2022, eq. (9)).
+/// J = [(p − q)ᵀ, −nᵀ] (VoxelMap, Yuan et al. 2022, eq. (9)). The library's one formula: the map's
+/// match gate (map/plane_match.hpp) and the association's residual weight
+/// (map/point_plane_association.hpp) both call it; a plane's scan-pose term enters through Σ_p.
 inline double point_to_plane_variance(const Vec3d& n, const Vec3d& q,
                                       const Eigen::Matrix<double, 6, 6>& cov_nq, const Vec3d& p,
                                       const Mat3d& cov_p) {

@@ -102,22 +102,48 @@ struct ScanPose {
   Eigen::Vector3d p_I_S = Eigen::Vector3d::Zero();      ///< sensor position in the body frame (m)
 };
 
+namespace detail {
+/// to_world() with the per-scan products done once (R_G_S, the sensor origin in G, whether the
+/// pose covariance is zero): what VoxelMap::insert_scan calls per point.
+class ScanToWorld {
+ public:
+  explicit ScanToWorld(const ScanPose& pose)
+      : pose_(&pose),
+        R_G_S_(pose.R_G_I * pose.R_I_S),
+        p_G_S_(pose.R_G_I * pose.p_I_S + pose.p_G_I),
+        has_pose_cov_(!pose.cov_pose.isZero(0.0)) {}
+
+  /// The world point of `p_S` with covariance `cov_S` (see to_world()).
+  MapPoint operator()(const Eigen::Vector3d& p_S, const Eigen::Matrix3d& cov_S,
+                      PointSource source) const {
+    MapPoint m;
+    m.p_G = R_G_S_ * p_S + p_G_S_;
+    m.source = source;
+    m.cov_G.noalias() = R_G_S_ * cov_S * R_G_S_.transpose();
+    if (has_pose_cov_) {
+      const Eigen::Vector3d p_I = pose_->R_I_S * p_S + pose_->p_I_S;
+      Eigen::Matrix<double, 3, 6> J;
+      J.leftCols<3>() = -pose_->R_G_I * so3::hat(p_I);
+      J.rightCols<3>().setIdentity();
+      m.cov_pose_G.noalias() = J * pose_->cov_pose * J.transpose();
+    }
+    return m;
+  }
+
+ private:
+  const ScanPose* pose_;
+  Eigen::Matrix3d R_G_S_;
+  Eigen::Vector3d p_G_S_;
+  bool has_pose_cov_;
+};
+}  // namespace detail
+
 /// World-frame point and covariance of a sensor-frame point `p_S` with sensor covariance `cov_S`
 /// taken at `pose` (see the file comment for the propagation): cov_G = R_G_S Σ_S R_G_Sᵀ (sensor
 /// only), cov_pose_G = J Σ_pose Jᵀ.
 inline MapPoint to_world(const Eigen::Vector3d& p_S, const Eigen::Matrix3d& cov_S,
                          const ScanPose& pose, PointSource source) {
-  const Eigen::Vector3d p_I = pose.R_I_S * p_S + pose.p_I_S;
-  const Eigen::Matrix3d R_G_S = pose.R_G_I * pose.R_I_S;
-  MapPoint m;
-  m.p_G = pose.R_G_I * p_I + pose.p_G_I;
-  m.source = source;
-  Eigen::Matrix<double, 3, 6> J;
-  J.leftCols<3>() = -pose.R_G_I * so3::hat(p_I);
-  J.rightCols<3>().setIdentity();
-  m.cov_G = R_G_S * cov_S * R_G_S.transpose();
-  m.cov_pose_G = J * pose.cov_pose * J.transpose();
-  return m;
+  return detail::ScanToWorld(pose)(p_S, cov_S, source);
 }
 
 }  // namespace fire_livwo

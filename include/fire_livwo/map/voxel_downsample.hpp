@@ -40,12 +40,14 @@ class VoxelDownsampler {
   /// others are skipped.
   void apply(const std::vector<Eigen::Vector3d>& points, std::vector<std::size_t>& keep) {
     keep.clear();
-    std::size_t cap = 16;
-    while (cap < 2 * points.size()) cap <<= 1;
-    if (slots_.size() < cap) slots_.resize(cap);
-    std::fill(slots_.begin(), slots_.begin() + static_cast<std::ptrdiff_t>(cap), Slot{});
-    const std::size_t mask = cap - 1;
+    // The table grows with the occupied cells, not with the input: a 70 000-point scan on a
+    // 0.1 m grid fills ~30 000 cells, so sizing it for 2·N points (4 MB) cost cache and page
+    // misses that doubled the registration's downsampling time (docs/benchmarks.md).
+    std::size_t cap = 1024;
+    while (cap < points.size() / 4) cap <<= 1;
+    reset_table(cap);
     best_d2_.clear();
+    cell_keys_.clear();
     constexpr double kLimit = 1048575.0;  // 2^20 − 1 cells: keys pack into 21 bits per axis
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Eigen::Vector3d c = points[i] * inv_leaf_;
@@ -53,7 +55,7 @@ class VoxelDownsampler {
       if (!f.allFinite() || f.cwiseAbs().maxCoeff() > kLimit) continue;
       const std::uint64_t key = pack(f);
       const double d2 = (c - f - Eigen::Vector3d::Constant(0.5)).squaredNorm();
-      std::size_t h = static_cast<std::size_t>(mix(key)) & mask;
+      std::size_t h = static_cast<std::size_t>(mix(key)) & mask_;
       while (true) {
         Slot& s = slots_[h];
         if (s.cell < 0) {  // empty: a new cell
@@ -61,6 +63,8 @@ class VoxelDownsampler {
           s.cell = static_cast<std::int64_t>(keep.size());
           keep.push_back(i);
           best_d2_.push_back(d2);
+          cell_keys_.push_back(key);
+          if (2 * keep.size() > cap_) grow();  // load factor ≤ 1/2
           break;
         }
         if (s.key == key) {
@@ -71,7 +75,7 @@ class VoxelDownsampler {
           }
           break;
         }
-        h = (h + 1) & mask;
+        h = (h + 1) & mask_;
       }
     }
   }
@@ -81,6 +85,21 @@ class VoxelDownsampler {
     std::uint64_t key = 0;
     std::int64_t cell = -1;
   };
+  void reset_table(std::size_t cap) {
+    if (slots_.size() < cap) slots_.resize(cap);
+    std::fill(slots_.begin(), slots_.begin() + static_cast<std::ptrdiff_t>(cap), Slot{});
+    cap_ = cap;
+    mask_ = cap - 1;
+  }
+  /// Doubles the table and re-inserts every cell (keys in cell_keys_).
+  void grow() {
+    reset_table(2 * cap_);
+    for (std::size_t cell = 0; cell < cell_keys_.size(); ++cell) {
+      std::size_t h = static_cast<std::size_t>(mix(cell_keys_[cell])) & mask_;
+      while (slots_[h].cell >= 0) h = (h + 1) & mask_;
+      slots_[h] = Slot{cell_keys_[cell], static_cast<std::int64_t>(cell)};
+    }
+  }
   static std::uint64_t pack(const Eigen::Vector3d& f) {
     constexpr std::int64_t kOffset = 1 << 20;
     const auto ax = static_cast<std::uint64_t>(static_cast<std::int64_t>(f.x()) + kOffset);
@@ -100,7 +119,10 @@ class VoxelDownsampler {
   double leaf_ = 1.0;
   double inv_leaf_ = 1.0;
   std::vector<Slot> slots_;
+  std::size_t cap_ = 0;   // slots in use (a power of two ≤ slots_.size())
+  std::size_t mask_ = 0;  // cap_ − 1
   std::vector<double> best_d2_;
+  std::vector<std::uint64_t> cell_keys_;  // key of every cell, for grow()
 };
 
 }  // namespace fire_livwo

@@ -129,6 +129,7 @@ class VoxelMap {
   InsertResult insert_scan(const Eigen::Vector3d* points_S, std::size_t count,
                            const NoiseModel& noise, const ScanPose& pose) {
     InsertResult r;
+    const detail::ScanToWorld to_G(pose);
     for (std::size_t i = 0; i < count; ++i) {
       const Eigen::Vector3d& p_S = points_S[i];
       if (!p_S.allFinite()) {
@@ -140,7 +141,7 @@ class VoxelMap {
         ++r.dropped_zero_range;
         continue;
       }
-      r += place(to_world(p_S, noise.covariance(p_S), pose, NoiseModel::kSource));
+      r += place(to_G(p_S, noise.covariance(p_S), NoiseModel::kSource));
     }
     settle();
     return r;
