@@ -87,8 +87,9 @@ Nees run(unsigned seed, int draws) {
     // The overconfident variants would not pass the gate: their σ² is computed directly.
     const Plane& pd = dp[0].plane;
     const double dd = pd.normal.dot(x - pd.center);
-    out.dropped +=
-        dd * dd / point_to_plane_variance(pd.normal, pd.center, pd.covariance, x, pd.pose_covariance);
+    out.dropped += dd * dd / (point_to_plane_variance(pd.normal, pd.center, pd.covariance, x,
+                                                      Eigen::Matrix3d::Zero()) +
+                              pd.pose_variance_m2);
     const double d_old = old_plane.normal.dot(x - old_plane.center);
     out.per_point += d_old * d_old / point_to_plane_variance(old_plane.normal, old_plane.center,
                                                              old_plane.covariance, x,
@@ -138,6 +139,9 @@ TEST(PlanePoseCovariance, PlaneCarriesTheMeanPoseTermAndFitsSensorNoiseOnly) {
   for (const auto& p_S : scan) mean += to_world(p_S, lidar.covariance(p_S), pose, PointSource::kLidar).cov_pose_G;
   mean /= static_cast<double>(scan.size());
   EXPECT_TRUE(pw[0].plane.pose_covariance.isApprox(mean, 1e-9));
+  const Eigen::Vector3d& n = pw[0].plane.normal;
+  EXPECT_NEAR(pw[0].plane.pose_variance_m2, n.dot(mean * n), 1e-12);
+  EXPECT_GT(pw[0].plane.pose_variance_m2, 1e-4);  // ≈ the 1e-4 m² position variance along x
   // Whether the wall is planar no longer depends on the pose covariance: a pose 100× less certain
   // gives the same planes.
   ScanPose loose = pose;

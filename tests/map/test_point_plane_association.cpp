@@ -83,7 +83,7 @@ TEST(PointPlaneAssociation, EqualsTheMapQueryWithTheDocumentedGateAndSigma) {
     Eigen::Matrix<double, 6, 1> J;
     J << p_G - ref.center, -ref.normal;
     const double s2 = J.dot(ref.plane_covariance * J) +
-                      ref.normal.dot((cov_meas + ref.plane_pose_covariance) * ref.normal) +
+                      ref.normal.dot(cov_meas * ref.normal) + ref.plane_pose_variance_m2 +
                       opt.variance_floor_m2;
     EXPECT_NEAR(a.sigma_m * a.sigma_m, s2, 1e-12 * s2);
     EXPECT_LT(a.sigma_m * a.sigma_m, ref.sigma_sq_m2 + opt.variance_floor_m2 + 1e-15);

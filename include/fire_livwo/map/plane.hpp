@@ -37,13 +37,16 @@ struct Plane {
   int num_points = 0;     ///< points in the fit
   bool is_plane = false;  ///< planarity test passed; covariance is only computed if true
   PlaneCovariance covariance = PlaneCovariance::Zero();   ///< Σ_{n,q}, order (n, q), sensor noise
-  /// Scan-pose part of the plane's position covariance (m², frame G): the mean over the plane's
-  /// points of J Σ_pose Jᵀ (point_noise.hpp). Counted once, not divided by the point count: the
-  /// points of one scan share their pose error. Added to nᵀ Σ_p n in the distance variance.
-  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
+  /// nᵀ Σ_pose,Π n (m²): the scan-pose term along the normal, what the distance variance adds
+  /// (read by the gate next to `covariance`; see pose_covariance).
+  double pose_variance_m2 = 0.0;
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< λ0 ≤ λ1 ≤ λ2 of A (m²)
   Eigen::Vector3d axis_mid = Eigen::Vector3d::UnitY();    ///< in-plane axis of λ1
   Eigen::Vector3d axis_max = Eigen::Vector3d::UnitX();    ///< in-plane axis of λ2
+  /// Scan-pose part Σ_pose,Π of the plane's position covariance (m², frame G): the mean over the
+  /// plane's points of J Σ_pose Jᵀ (point_noise.hpp). Counted once, not divided by the point
+  /// count: the points of one scan share their pose error. Set by the map; zero from fit_plane().
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
 };
 
 /// Planarity test of a fit: the points are not (near) collinear, λ1 > `kMinMidToMinRatio`·λ0.
@@ -75,7 +78,7 @@ struct PlanarityTest {
 /// `cov_G`, an Eigen::Matrix3d or detail::CompactCovariance — MapPoint and the map's stored points;
 /// cov_G is the sensor noise, see the file comment) and, when `test` passes, propagates the point
 /// covariances into Σ_{n,q}. Needs count ≥ 3; with fewer points the result has is_plane = false.
-/// pose_covariance is left zero (the map fills it).
+/// pose_covariance and pose_variance_m2 are left zero (the map fills them).
 template <typename Point>
 inline Plane fit_plane(const Point* points, std::size_t count, const PlanarityTest& test) {
   Plane plane;

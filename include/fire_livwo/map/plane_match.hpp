@@ -4,7 +4,8 @@
 /// Gate (VoxelMap `build_single_residual`, FAST-LIVO2 `build_single_residual`): with v = p − q,
 ///   d = nᵀ v                                  (signed point-to-plane distance, paper eq. 5/6)
 ///   σ² = J Σ_{n,q} Jᵀ + nᵀ (Σ_p + Σ_pose,Π) n,  J = ∂d/∂(n, q) = [vᵀ, −nᵀ]
-/// with Σ_pose,Π the plane's scan-pose term (Plane::pose_covariance). The formula is the factor's,
+/// with Σ_pose,Π the plane's scan-pose term (Plane::pose_covariance; nᵀ Σ_pose,Π n is stored as
+/// Plane::pose_variance_m2). The formula is the factor's,
 /// point_to_plane_variance() (factors/point_to_plane_factor.hpp): one formula for gate and weight.
 /// accept if the in-plane distance √(|v|² − d²) ≤ k_r·radius and |d| < k_σ·σ; among the accepted
 /// planes the one of highest likelihood N(d; 0, σ²) ∝ exp(−d²/2σ²)/σ wins.
@@ -24,9 +25,9 @@ struct PlaneMatch {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< plane centre q (m, frame G)
   /// Σ_{n,q}: 6×6 over (n, q) — rows/cols 0–2 the normal, 3–5 the centre (see plane.hpp).
   PlaneCovariance plane_covariance = PlaneCovariance::Zero();
-  /// The plane's scan-pose term Σ_pose,Π (m², frame G; Plane::pose_covariance), zero when the map
-  /// does not carry it.
-  Eigen::Matrix3d plane_pose_covariance = Eigen::Matrix3d::Zero();
+  /// The plane's scan-pose term along its normal, nᵀ Σ_pose,Π n (m²; Plane::pose_variance_m2),
+  /// zero when the map does not carry it. Part of sigma_sq_m2.
+  double plane_pose_variance_m2 = 0.0;
   double distance_m = 0.0;     ///< signed distance d = nᵀ(p − q) (m)
   double sigma_sq_m2 = 0.0;    ///< σ² = J Σ_{n,q} Jᵀ + nᵀ(Σ_p + Σ_pose,Π)n of d (m²), gate Σ_p
   double likelihood = 0.0;     ///< exp(−d²/2σ²)/σ, the score used to pick the best plane
@@ -53,8 +54,10 @@ inline bool gate_plane(const Plane& plane, const Eigen::Vector3d& p_G,
   const double in_plane_sq = v.squaredNorm() - d * d;
   const double r_max = gate.radius_k * plane.radius_m;
   if (!(in_plane_sq <= r_max * r_max)) return false;  // also rejects NaN
-  const double sigma_sq = point_to_plane_variance(plane.normal, plane.center, plane.covariance,
-                                                  p_G, cov_p_G + plane.pose_covariance);
+  // nᵀ(Σ_p + Σ_pose,Π)n with the plane's part precomputed (a scalar per plane).
+  const double sigma_sq =
+      point_to_plane_variance(plane.normal, plane.center, plane.covariance, p_G, cov_p_G) +
+      plane.pose_variance_m2;
   if (!(sigma_sq > 0.0) || !(d * d < gate.sigma_k * gate.sigma_k * sigma_sq)) return false;
   distance_m = d;
   sigma_sq_m2 = sigma_sq;
@@ -75,7 +78,7 @@ inline bool match_plane(const Plane& plane, const Eigen::Vector3d& p_G,
   match.normal = plane.normal;
   match.center = plane.center;
   match.plane_covariance = plane.covariance;
-  match.plane_pose_covariance = plane.pose_covariance;
+  match.plane_pose_variance_m2 = plane.pose_variance_m2;
   match.distance_m = d;
   match.sigma_sq_m2 = sigma_sq;
   match.likelihood = match_likelihood(d, sigma_sq);

@@ -59,7 +59,8 @@ inline bool associate_point_to_plane(const VoxelMap& map, const Vec3d& p_I, cons
   const Mat3d cov_meas = R_G_I * cov_I * R_G_I.transpose();
   Mat3d cov_gate = cov_meas;
   double pose_var_max = 0.0;
-  if (!P_pose.isZero(0.0)) {
+  // A covariance with a zero diagonal is zero (PSD): 6 compares instead of 36 per point.
+  if (!P_pose.diagonal().isZero(0.0)) {
     const Mat3d A = -R_G_I * so3::hat(p_I);  // ∂p_G/∂δθ
     const Mat3d AP_rp = A * P_pose.topRightCorner<3, 3>();
     const Mat3d pose_term = A * P_pose.topLeftCorner<3, 3>() * A.transpose() + AP_rp +
@@ -82,8 +83,8 @@ inline bool associate_point_to_plane(const VoxelMap& map, const Vec3d& p_I, cons
   out.center_G = out.match.center;
   const double var =
       point_to_plane_variance(out.normal_G, out.center_G, out.match.plane_covariance, p_G,
-                              cov_meas + out.match.plane_pose_covariance) +
-      options.variance_floor_m2;
+                              cov_meas) +
+      out.match.plane_pose_variance_m2 + options.variance_floor_m2;
   if (!(var > 0.0) || !std::isfinite(var)) return false;
   out.sigma_m = std::sqrt(var);
   out.distance_m = out.match.distance_m;

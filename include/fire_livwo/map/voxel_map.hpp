@@ -6,9 +6,10 @@
 /// octree that splits a node while its points are not planar (down to max_layer); planar leaves
 /// carry a plane Π = (n, q, Σ_{n,q}) refitted every refit_every_points new points and frozen at
 /// max_points_per_node. Points keep their sensor-only covariance for the fit; the scan-pose term
-/// is summed per node and carried once per plane (Plane::pose_covariance). find_plane() associates a point with the most likely plane of its root
-/// voxel, or — when none passes the gate — of the neighbouring voxels across the faces it is close
-/// to. update_local_map() keeps memory bounded by dropping voxels far from the robot.
+/// is summed per node and carried once per plane (Plane::pose_covariance). find_plane()
+/// associates a point with the most likely plane of its root voxel, or — when none passes the
+/// gate — of the neighbouring voxels across the faces it is close to. update_local_map() keeps
+/// memory bounded by dropping voxels far from the robot.
 ///
 /// Thread safety: const member functions (find_plane, export, stats) may run concurrently with
 /// each other; nothing may run concurrently with a non-const one.
@@ -352,7 +353,7 @@ class VoxelMap {
     match.normal = best.plane->normal;
     match.center = best.plane->center;
     match.plane_covariance = best.plane->covariance;
-    match.plane_pose_covariance = best.plane->pose_covariance;
+    match.plane_pose_variance_m2 = best.plane->pose_variance_m2;
     match.distance_m = best.distance_m;
     match.sigma_sq_m2 = best.sigma_sq_m2;
     match.likelihood = best.likelihood;
@@ -485,6 +486,7 @@ class VoxelMap {
     if (n.plane.is_plane && !n.points.empty()) {
       // The mean pose term, not divided by N: the points share their scans' pose errors.
       n.plane.pose_covariance = n.pose_cov_sum / static_cast<double>(n.points.size());
+      n.plane.pose_variance_m2 = n.plane.normal.dot(n.plane.pose_covariance * n.plane.normal);
     }
     n.fitted = true;
     n.new_points = 0;

@@ -44,10 +44,11 @@ struct OctreeNode {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< node centre (m)
   double half_size_m = 0.0;                          ///< half the node edge (m)
   std::vector<StoredPoint> points;                   ///< points of a leaf (empty once split)
-  /// Σ over the leaf's points of their scan-pose covariance J Σ_pose Jᵀ (m²); its mean becomes
-  /// Plane::pose_covariance. One sum per node instead of a second covariance per point.
-  Eigen::Matrix3d pose_cov_sum = Eigen::Matrix3d::Zero();
   Plane plane;                                       ///< latest fit (is_plane tells if usable)
+  /// Σ over the leaf's points of their scan-pose covariance J Σ_pose Jᵀ (m²); its mean becomes
+  /// Plane::pose_covariance. One sum per node instead of a second covariance per point; last,
+  /// away from what a query reads.
+  Eigen::Matrix3d pose_cov_sum = Eigen::Matrix3d::Zero();
 
   /// Octant (0..7) of `p` relative to the node centre: bit 2 = x, bit 1 = y, bit 0 = z above.
   int octant_of(const Eigen::Vector3d& p) const {
