@@ -95,9 +95,21 @@ void BM_KdTreeBuild(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
+// The map's planarity rules: 0 = the defaults; 1 = VoxelMap's (absolute λ0 test only, the same
+// fit count at every layer), to separate the cost of the code from that of the map it builds
+// (fewer, surer planes mean more neighbour fallbacks and misses).
+fl::VoxelMapConfig query_config(int64_t rules) {
+  fl::VoxelMapConfig c;
+  if (rules == 1) {
+    c.planarity_noise_k = 0.0;
+    c.fit_points_growth_per_layer = 1.0;
+  }
+  return c;
+}
+
 void BM_VoxelMapQuery(benchmark::State& state) {
   const Dataset& d = dataset(static_cast<std::size_t>(state.range(0)));
-  fl::VoxelMap map;
+  fl::VoxelMap map(query_config(state.range(1)));
   map.insert(d.points);
   const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.01 * 0.01;
   std::size_t found = 0, done = 0;
@@ -153,7 +165,14 @@ void BM_KdTree5NNPlaneFit(benchmark::State& state) {
 
 BENCHMARK(BM_VoxelMapInsert)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KdTreeBuild)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_VoxelMapQuery)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelMapQuery)
+    ->Args({10000, 0})
+    ->Args({100000, 0})
+    ->Args({1000000, 0})
+    ->Args({10000, 1})
+    ->Args({100000, 1})
+    ->Args({1000000, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KdTree5NNPlaneFit)
     ->Arg(10000)
     ->Arg(100000)
