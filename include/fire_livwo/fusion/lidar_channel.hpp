@@ -21,6 +21,7 @@
 #include <fire_livwo/map/voxel_map.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -73,12 +74,14 @@ class LidarChannel {
     P_gate_ = ctx.P_pose;
     options_.variance_floor_m2 = config_.residual_variance_floor_m2;
     options_.max_search_m = ctx.widen_search ? config_.lost_search_max_m : 0.0;
+    options_.include_plane_pose_term = !config_.map_error_common;
     associate(*ctx.x);
     // The information of the geometry at the predicted state: what the detector and the
     // projection read (unweighted rows, before any robust weight or projection).
     const Mat3d& R = ctx.x->template get<nav::R_G_I>();
     Matrix6 tilt_info = Matrix6::Zero();  // E[ΔJᵀΔJ] of the normals' noise (degeneracy_projection.hpp)
-    double sum_r2 = 0.0;
+    double sum_r2 = 0.0, sum_w = 0.0;
+    Mat3d map_cov = Mat3d::Zero();
     for (const Association& a : assoc_) {
       Vector6 J;
       J.template head<3>() = a.J_theta_unit;
@@ -86,6 +89,8 @@ class LidarChannel {
       const double w = a.inv_sigma * a.inv_sigma;
       prior_info_.noalias() += w * J * J.transpose();
       sum_r2 += a.p_I.squaredNorm();
+      sum_w += w;
+      map_cov.noalias() += w * a.cov_map;
       if (config_.degeneracy.debias_normal_noise) {
         Eigen::Matrix<double, 3, 6> A;
         A.template leftCols<3>() = -R * so3::hat(a.p_I);
@@ -98,6 +103,12 @@ class LidarChannel {
     projection_ = DegeneracyProjection::from_information(prior_info_ - tilt_info,
                                                          config_.degeneracy, range_m);
     hold_degenerate_direction();
+    // The map's positional uncertainty where this scan matched (information-weighted mean of the
+    // planes' scan-pose terms), treated as one offset common to every match.
+    map_pose_cov_.setZero();
+    if (config_.map_error_common && sum_w > 0.0) {
+      map_pose_cov_.template bottomRightCorner<3, 3>() = map_cov / sum_w;
+    }
     report.matched_first = static_cast<int>(assoc_.size());
     suppressed_ = report.matched_first < config_.min_matched_points ||
                   report.match_ratio() < config_.min_match_ratio;
@@ -145,9 +156,20 @@ class LidarChannel {
     noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, sum_wr2 / sum_w) : 1.0;
     const double k = weight_ / noise_scale_;
     final_matched_ = rows;
-    acc.template add_information<PoseComponents>(projection_.project_information(k * H),
-                                                 projection_.project_gradient(k * g), k * cost,
-                                                 rows, rows);
+    H *= k;
+    g *= k;
+    if (config_.map_error_common) {
+      // All rows share the map's offset error e ~ N(0, P_m): marginalising it replaces R by
+      // R + J P_m Jᵀ, i.e. (Woodbury) H ← (I + H P_m)⁻¹ H, g ← (I + H P_m)⁻¹ g — the scan can pin
+      // the pose to the map, never below the map's own uncertainty.
+      const Eigen::PartialPivLU<Matrix6> lu(Matrix6::Identity() + H * map_pose_cov_);
+      H = lu.solve(H);
+      H = 0.5 * (H + H.transpose());
+      g = lu.solve(g);
+    }
+    acc.template add_information<PoseComponents>(projection_.project_information(H),
+                                                 projection_.project_gradient(g), k * cost, rows,
+                                                 rows);
   }
 
   /// After the update: the report's final counts.
@@ -192,6 +214,7 @@ class LidarChannel {
     Vec3d q;             // plane centre in G
     Vec3d J_theta_unit;  // ᴵp × Rᵀn at the association state (for the prior information)
     Mat3d cov_n;         // covariance of the plane normal
+    Mat3d cov_map;       // the plane's scan-pose term (G)
     double inv_sigma;    // 1 / σ of the distance
   };
 
@@ -238,7 +261,7 @@ class LidarChannel {
       assoc_.push_back(Association{p_I[i], out.normal_G, out.center_G,
                                    p_I[i].cross(R.transpose() * out.normal_G),
                                    out.match.plane_covariance.template topLeftCorner<3, 3>(),
-                                   1.0 / out.sigma_m});
+                                   out.match.plane_pose_covariance, 1.0 / out.sigma_m});
     }
   }
 
@@ -251,6 +274,7 @@ class LidarChannel {
   PointPlaneAssociationOptions options_;
   std::vector<Association> assoc_;
   Matrix6 prior_info_ = Matrix6::Zero();
+  Matrix6 map_pose_cov_ = Matrix6::Zero();  // P_m: the matched map's pose error (δθ, δp)
   DegeneracyProjection projection_;
   double weight_ = 1.0;
   bool held_ = false;                      // a translation direction is held dropped

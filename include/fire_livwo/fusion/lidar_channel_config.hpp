@@ -51,6 +51,12 @@ struct LidarChannelConfig {
   /// While lost, each point searches planes as far as 3σ of the pose uncertainty moves it, at
   /// most this far (m); 0 keeps the ordinary home-voxel search.
   double lost_search_max_m = 1.5;
+  /// The map's positional uncertainty (each plane's scan-pose term, map/plane.hpp) is one error
+  /// common to all of a scan's matches, not noise independent per point: the update is then
+  /// bounded by it (see LidarChannel::accumulate). false: each residual's σ² carries the plane's
+  /// pose term as independent noise (VoxelMapConfig::carry_pose_covariance decides whether the
+  /// map keeps it at all).
+  bool map_error_common = true;
   RobustConfig robust;                 ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;    ///< per-direction update
 

@@ -182,7 +182,7 @@ class Odometry {
     }
     result.imu_gap = result.propagation.gap_exceeded;
     fill_state(result);
-    if (result.propagation.steps == 0 && result.propagation.failed_steps > 0) {
+    if (!result.propagation.reached_target) {
       result.reason = LioNoUpdateReason::kPropagationFailed;
       result.tracking = monitor_.update(FrameVerdict{false, false, false, "propagation failed"});
       return false;

@@ -28,6 +28,9 @@ struct PlaneMatch {
   /// The plane's scan-pose term along its normal, nᵀ Σ_pose,Π n (m²; Plane::pose_variance_m2),
   /// zero when the map does not carry it. Part of sigma_sq_m2.
   double plane_pose_variance_m2 = 0.0;
+  /// The plane's scan-pose term Σ_pose,Π (3×3, m², frame G; Plane::pose_covariance): the
+  /// positional uncertainty of the map there, common to every point matched with the plane.
+  Eigen::Matrix3d plane_pose_covariance = Eigen::Matrix3d::Zero();
   double distance_m = 0.0;     ///< signed distance d = nᵀ(p − q) (m)
   double sigma_sq_m2 = 0.0;    ///< σ² = J Σ_{n,q} Jᵀ + nᵀ(Σ_p + Σ_pose,Π)n of d (m²), gate Σ_p
   double likelihood = 0.0;     ///< exp(−d²/2σ²)/σ, the score used to pick the best plane
@@ -79,6 +82,7 @@ inline bool match_plane(const Plane& plane, const Eigen::Vector3d& p_G,
   match.center = plane.center;
   match.plane_covariance = plane.covariance;
   match.plane_pose_variance_m2 = plane.pose_variance_m2;
+  match.plane_pose_covariance = plane.pose_covariance;
   match.distance_m = d;
   match.sigma_sq_m2 = sigma_sq;
   match.likelihood = match_likelihood(d, sigma_sq);

@@ -31,6 +31,10 @@ struct PointPlaneAssociationOptions {
   double max_search_m = 0.0;
   /// Added to the residual variance σ² (m²).
   double variance_floor_m2 = 0.0;
+  /// Include the plane's scan-pose term nᵀΣ_pose,Π n in σ² (independent per point). False for a
+  /// caller that models it as one error common to all its matches (the odometry's LiDAR channel,
+  /// fusion/lidar_channel.hpp); the gate includes it either way.
+  bool include_plane_pose_term = true;
 };
 
 /// The association of one point: the factor inputs and the match.
@@ -84,7 +88,8 @@ inline bool associate_point_to_plane(const VoxelMap& map, const Vec3d& p_I, cons
   const double var =
       point_to_plane_variance(out.normal_G, out.center_G, out.match.plane_covariance, p_G,
                               cov_meas) +
-      out.match.plane_pose_variance_m2 + options.variance_floor_m2;
+      (options.include_plane_pose_term ? out.match.plane_pose_variance_m2 : 0.0) +
+      options.variance_floor_m2;
   if (!(var > 0.0) || !std::isfinite(var)) return false;
   out.sigma_m = std::sqrt(var);
   out.distance_m = out.match.distance_m;

@@ -354,6 +354,7 @@ class VoxelMap {
     match.center = best.plane->center;
     match.plane_covariance = best.plane->covariance;
     match.plane_pose_variance_m2 = best.plane->pose_variance_m2;
+    match.plane_pose_covariance = best.plane->pose_covariance;
     match.distance_m = best.distance_m;
     match.sigma_sq_m2 = best.sigma_sq_m2;
     match.likelihood = best.likelihood;
