@@ -141,8 +141,7 @@ void run(const RunOptions& o) {
     assembler.add(std::move(m));
     while (assembler.next(frame)) {
       recorder.record(odometry.process(frame));
-      progress.update(source.progress(data_t), data_t, recorder.frames(),
-                      recorder.last_frame_ms());
+      progress.update(source.progress(data_t), data_t, recorder.frames(), recorder.last_frame_ms());
     }
   }
   assembler.finish();

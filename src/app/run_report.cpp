@@ -103,13 +103,13 @@ void RunRecorder::record(const LioFrameResult& r) {
   row.reason = to_string(r.reason);
   row.tracking = to_string(r.tracking);
   row.mode = to_string(r.decision.mode);
-  const Eigen::Matrix3d P_pp = r.covariance.block<3, 3>(NavState::offset<nav::p_G_I>(),
-                                                        NavState::offset<nav::p_G_I>());
+  const Eigen::Matrix3d P_pp =
+      r.covariance.block<3, 3>(NavState::offset<nav::p_G_I>(), NavState::offset<nav::p_G_I>());
   row.sigma = P_pp.diagonal().cwiseMax(0.0).cwiseSqrt();
-  row.sigma_max = std::sqrt(std::max(
-      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pp, Eigen::EigenvaluesOnly)
-               .eigenvalues()
-               .maxCoeff()));
+  row.sigma_max = std::sqrt(
+      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pp, Eigen::EigenvaluesOnly)
+                        .eigenvalues()
+                        .maxCoeff()));
   row.s = truth_.s_at(r.t);
   if (const auto g = interpolate_pose(truth_.poses, r.t)) {
     row.err = r.T_G_I.p - g->p_G_I;
@@ -127,6 +127,11 @@ void RunRecorder::record(const LioFrameResult& r) {
   row.weak = lidar.weakest_direction;
   row.lambda = lidar.eigenvalues;
   row.range_m = lidar.range_m;
+  {
+    const int p0 = NavState::offset<nav::p_G_I>();
+    const Eigen::Vector3d d = row.weak.tail<3>();
+    row.info_weak = d.dot(r.update.information.block<3, 3>(p0, p0) * d);
+  }
   row.iterations = r.update.iterations;
   row.converged = r.update.converged ? 1 : 0;
   row.map_written = r.map_written ? 1 : 0;
@@ -191,7 +196,8 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
   std::ofstream csv(path);
   csv << "t,s_m,status,reason,tracking,mode,err_x_m,err_y_m,err_z_m,err_m,sigma_x_m,sigma_y_m,"
          "sigma_z_m,sigma_max_m,nees_p,o_g,s_p,s_r,d_g,dropped_dirs,weak_rx,weak_ry,weak_rz,"
-         "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,valid,downsampled,offered,matched_first,matched,noise_scale,"
+         "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,"
+         "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
          "iterations,converged,map_written,propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,"
          "frame_ms\n";
   char line[1024];
@@ -199,13 +205,14 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
     std::snprintf(
         line, sizeof(line),
         "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.4g,%.4g,%.4g,%d,%d,"
-        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%zu,%zu,%d,%d,%d,%.3f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,"
+        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
+        "3f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,"
         "%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
         r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees, r.o_g, r.s_p,
         r.s_r, r.d_g, r.dropped, r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5),
         r.lambda(0), r.lambda(1), r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m,
-        r.valid, r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale,
+        r.info_weak, r.valid, r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale,
         r.iterations, r.converged, r.map_written, r.timing.propagate_ms, r.timing.prepare_ms,
         r.timing.detect_ms, r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
@@ -237,7 +244,8 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
   js << "  \"consistency\": {\"frames\": " << scored_frames_
      << ", \"within_3sigma_pct\": " << num(percent(within_3sigma_, scored_frames_))
      << ", \"nees_p_mean\": " << num(nees_mean_)
-     << ", \"nees_p_within_chi2_95_pct\": " << num(percent(nees_in_bound_, scored_frames_)) << "},\n";
+     << ", \"nees_p_within_chi2_95_pct\": " << num(percent(nees_in_bound_, scored_frames_))
+     << "},\n";
   js << "  \"tracking\": {\"tracking\": " << n_tracking_ << ", \"degraded\": " << n_degraded_
      << ", \"lost\": " << n_lost_ << ", \"times_lost\": " << times_lost_
      << ", \"map_written\": " << n_map_written_ << "},\n";
@@ -276,8 +284,8 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
   if (!js) throw CommandError("writing " + path + " failed");
 }
 
-void RunRecorder::print(const std::string& mode, const std::string& source,
-                        const std::string& out, bool simulated, double wall_s) const {
+void RunRecorder::print(const std::string& mode, const std::string& source, const std::string& out,
+                        bool simulated, double wall_s) const {
   const double data_span_s = std::isfinite(first_t_) ? last_t_ - first_t_ : 0.0;
   std::printf("source          %s\n", source.c_str());
   if (failed_) {
@@ -288,8 +296,8 @@ void RunRecorder::print(const std::string& mode, const std::string& source,
   }
   std::printf("frames          %zu (%zu updated, %zu without update, %zu initialising)\n", frames_,
               n_ok_, n_no_update_, n_init_);
-  std::printf("health          %zu tracking, %zu degraded, %zu lost (lost %d times)\n",
-              n_tracking_, n_degraded_, n_lost_, times_lost_);
+  std::printf("health          %zu tracking, %zu degraded, %zu lost (lost %d times)\n", n_tracking_,
+              n_degraded_, n_lost_, times_lost_);
   if (truth_.available()) {
     const char* scope = failed_ ? " (up to the failure)" : "";
     std::printf("distance        %.2f m%s\n", metrics_.distance_m, scope);
@@ -299,17 +307,17 @@ void RunRecorder::print(const std::string& mode, const std::string& source,
     std::printf("ATE RMSE        %.3f m (SE(3)-aligned)%s\n", metrics_.ate_rmse_m, scope);
     std::printf("drift           %.3f %% (final error %.3f m)%s\n", metrics_.drift_pct,
                 metrics_.final_err_m, scope);
-    std::printf("consistency     error within 3 sigma on %.1f %% of %zu frames, NEES mean %.2f "
-                "(3 if consistent), %.1f %% below chi2(3, 95%%)\n",
-                percent(within_3sigma_, scored_frames_), scored_frames_, nees_mean_,
-                percent(nees_in_bound_, scored_frames_));
+    std::printf(
+        "consistency     error within 3 sigma on %.1f %% of %zu frames, NEES mean %.2f "
+        "(3 if consistent), %.1f %% below chi2(3, 95%%)\n",
+        percent(within_3sigma_, scored_frames_), scored_frames_, nees_mean_,
+        percent(nees_in_bound_, scored_frames_));
   } else {
     std::printf("ground truth    none beside the bag: no error figures\n");
   }
   const double rtf = lio_ms_total_ > 0.0 ? data_span_s / (1e-3 * lio_ms_total_) : 0.0;
   std::printf("realtime factor %.1f x (odometry only), %.1f x (wall, with %s)\n", rtf,
-              wall_s > 0.0 ? data_span_s / wall_s : 0.0,
-              simulated ? "simulation" : "bag reading");
+              wall_s > 0.0 ? data_span_s / wall_s : 0.0, simulated ? "simulation" : "bag reading");
   std::printf("frame time      median %.2f ms, p99 %.2f ms\n", percentile(frame_ms_, 0.5),
               percentile(frame_ms_, 0.99));
   std::printf("outputs         %s/{trajectory.tum, map.pcd, frames.csv, summary.json%s}\n",

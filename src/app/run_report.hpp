@@ -40,14 +40,15 @@ struct FrameRow {
   const char* tracking = "";
   const char* mode = "";
   Eigen::Vector3d err = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();  ///< per axis of G [m]
-  double sigma_max = 0.0;                           ///< worst axis [m]
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();         ///< per axis of G [m]
+  double sigma_max = 0.0;                                  ///< worst axis [m]
   double nees = std::numeric_limits<double>::quiet_NaN();  ///< position NEES (3 DoF)
   double o_g = std::numeric_limits<double>::quiet_NaN(), s_p = 0.0, s_r = 0.0;
   int d_g = 0, dropped = 0, iterations = 0, converged = 0, map_written = 0;
   Eigen::Matrix<double, 6, 1> weak = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Zero();
   double range_m = 0.0;
+  double info_weak = 0.0;  ///< information the filter received along weak_p (1/m²)
   std::size_t valid = 0, downsampled = 0;
   int offered = 0, matched_first = 0, matched = 0;
   double noise_scale = 1.0;

@@ -64,8 +64,7 @@ void LidarPreprocessor::undistort_and_sample(const PoseTrack& track, double t_en
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t j = n == m ? k : k * n / m;
     update_p_I_[k] = T_I_L_ * points_ds_L_[j];
-    update_cov_I_[k] =
-        T_I_L_.R * config_.noise.covariance(raw_L_[keep_[j]]) * T_I_L_.R.transpose();
+    update_cov_I_[k] = T_I_L_.R * config_.noise.covariance(raw_L_[keep_[j]]) * T_I_L_.R.transpose();
   }
   counts.update_points = m;
 }

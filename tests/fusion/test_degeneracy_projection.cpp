@@ -104,8 +104,8 @@ TEST(DegeneracyProjection, FilterKeepsThePriorAlongDroppedDirections) {
   const auto u = filter.update(IeskfOptions{1, 1e-3}, m);
   ASSERT_TRUE(u.updated);
   const int px = NavState::offset<nav::p_G_I>();
-  EXPECT_NEAR(filter.covariance()(px, px), 0.01, 1e-9);            // axis: prior kept
-  EXPECT_LT(filter.covariance()(px + 1, px + 1), 1e-4);            // lateral: constrained
+  EXPECT_NEAR(filter.covariance()(px, px), 0.01, 1e-9);  // axis: prior kept
+  EXPECT_LT(filter.covariance()(px + 1, px + 1), 1e-4);  // lateral: constrained
 }
 
 }  // namespace

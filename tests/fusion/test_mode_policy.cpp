@@ -88,9 +88,9 @@ TEST(ModePolicy, MissingReadingsHoldTheFlags) {
 }
 
 TEST(ModePolicy, NamesRoundTripAndBadNamesAreRefused) {
-  for (FusionMode m : {FusionMode::kLio, FusionMode::kLiv, FusionMode::kLivr, FusionMode::kLivw,
-                       FusionMode::kLivrw, FusionMode::kRio, FusionMode::kAll,
-                       FusionMode::kAdaptive}) {
+  for (FusionMode m :
+       {FusionMode::kLio, FusionMode::kLiv, FusionMode::kLivr, FusionMode::kLivw,
+        FusionMode::kLivrw, FusionMode::kRio, FusionMode::kAll, FusionMode::kAdaptive}) {
     EXPECT_EQ(parse_fusion_mode(to_string(m)), m);
   }
   EXPECT_EQ(parse_fusion_mode("liv"), FusionMode::kLiv);

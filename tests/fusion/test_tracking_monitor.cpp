@@ -39,8 +39,8 @@ TEST(TrackingMonitor, DivergenceIsLostAtOnceAndBlocksRecovery) {
   TrackingMonitor m;
   EXPECT_EQ(m.update(FrameVerdict{true, false, true, ""}), TrackingState::kLost);
   EXPECT_NE(m.lost_reason().find("diverged"), std::string::npos);
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(m.update(FrameVerdict{true, false, true, ""}),
-                                         TrackingState::kLost);
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(m.update(FrameVerdict{true, false, true, ""}), TrackingState::kLost);
 }
 
 TEST(TrackingMonitor, ConfigErrorsNameTheKey) {

@@ -13,10 +13,10 @@ namespace fire_livwo {
 
 /// Counts of what an accumulation used and skipped.
 struct AccumulationCounts {
-  int factors_used = 0;      ///< factors whose residual entered the system
-  int residual_rows = 0;     ///< scalar residual rows that entered the system
-  int rejected = 0;          ///< factors whose linearize() said "not usable here"
-  int skipped_nonfinite = 0; ///< factors with a NaN/Inf residual or Jacobian (never used)
+  int factors_used = 0;       ///< factors whose residual entered the system
+  int residual_rows = 0;      ///< scalar residual rows that entered the system
+  int rejected = 0;           ///< factors whose linearize() said "not usable here"
+  int skipped_nonfinite = 0;  ///< factors with a NaN/Inf residual or Jacobian (never used)
 };
 
 /// Information-form accumulator for the filter update over states of type State.
@@ -69,14 +69,15 @@ class InformationAccumulator {
   }
 
   /// Adds an information block already reduced over `Components` (H = Σ JᵀJ, g = Σ Jᵀr of
-  /// whitened rows, cost = Σ rᵀr, from `factors` factors with `rows` scalar rows in all), for measurement channels that
-  /// shape their own information before it enters the filter — e.g. the degeneracy-aware update,
-  /// which projects out the directions the geometry does not constrain (fusion/degeneracy_projection.hpp).
-  /// A block holding NaN/Inf is skipped and counted, never used.
+  /// whitened rows, cost = Σ rᵀr, from `factors` factors with `rows` scalar rows in all), for
+  /// measurement channels that shape their own information before it enters the filter — e.g. the
+  /// degeneracy-aware update, which projects out the directions the geometry does not constrain
+  /// (fusion/degeneracy_projection.hpp). A block holding NaN/Inf is skipped and counted, never
+  /// used.
   template <class Components>
   void add_information(const Eigen::Matrix<double, Components::kDof, Components::kDof>& H,
-                       const Eigen::Matrix<double, Components::kDof, 1>& g, double cost, int factors,
-                       int rows) {
+                       const Eigen::Matrix<double, Components::kDof, 1>& g, double cost,
+                       int factors, int rows) {
     if (!std::isfinite(H.sum() + g.sum() + cost)) {
       ++counts_.skipped_nonfinite;
       return;
@@ -119,8 +120,8 @@ class InformationAccumulator {
   }
 
   template <class F, int K>
-  void scatter(const Eigen::Matrix<double, K, K>& H_local, const Eigen::Matrix<double, K, 1>& g_local,
-               double cost) {
+  void scatter(const Eigen::Matrix<double, K, K>& H_local,
+               const Eigen::Matrix<double, K, 1>& g_local, double cost) {
     scatter_block<typename F::Components>(H_local, g_local, cost);
   }
 

@@ -16,8 +16,9 @@
 ///     void finish(const State& x, ChannelReport& report);
 ///     // Pose information at the predicted state over (δθ, δp) (raw, before any projection).
 ///     const Eigen::Matrix<double, 6, 6>& prior_information() const;
-///     // Insert this frame's data into the shared map at the posterior (only after a usable update).
-///     std::size_t insert(VoxelMap& map, const State& x, const Eigen::Matrix<double, 6, 6>& P_pose);
+///     // Insert this frame's data into the shared map at the posterior (only after a usable
+///     update). std::size_t insert(VoxelMap& map, const State& x, const Eigen::Matrix<double, 6,
+///     6>& P_pose);
 ///   };
 ///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
@@ -55,11 +56,11 @@ inline const char* to_string(ChannelKind k) {
 /// What the odometry hands every channel at the predicted state.
 template <class State>
 struct ChannelContext {
-  const LioFrame* frame = nullptr;  ///< this frame's measurements
-  const PoseTrack* track = nullptr; ///< IMU-rate poses over the frame (for undistortion)
-  const State* x = nullptr;         ///< the predicted state at the frame end
+  const LioFrame* frame = nullptr;   ///< this frame's measurements
+  const PoseTrack* track = nullptr;  ///< IMU-rate poses over the frame (for undistortion)
+  const State* x = nullptr;          ///< the predicted state at the frame end
   Eigen::Matrix<double, 6, 6> P_pose = Eigen::Matrix<double, 6, 6>::Zero();  ///< its pose block
-  const VoxelMap* map = nullptr;    ///< the shared map (read-only before the update)
+  const VoxelMap* map = nullptr;  ///< the shared map (read-only before the update)
   /// Lost: associate as far as the pose uncertainty can move a point (find_plane_within).
   bool widen_search = false;
 };
@@ -78,12 +79,12 @@ struct ChannelReport {
   /// The weakest rotation axis (body frame) and translation direction (G) of the channel's
   /// information (degeneracy_projection.hpp), each unit.
   Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
-  double condition = 0.0;                  ///< λ_max / λ_min of the translation block
+  double condition = 0.0;  ///< λ_max / λ_min of the translation block
   /// Eigenvalues of the (debiased) rotation and translation Schur complements the projection
   /// decided on, each descending (1/rad², then 1/m²).
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
-  double range_m = 0.0;                    ///< characteristic range L of the scaling (m)
-  double prepare_ms = 0.0;                 ///< CPU time of prepare() [ms]
+  double range_m = 0.0;     ///< characteristic range L of the scaling (m)
+  double prepare_ms = 0.0;  ///< CPU time of prepare() [ms]
   /// Matched / offered at the predicted state (0 without offers).
   double match_ratio() const {
     return offered > 0 ? static_cast<double>(matched_first) / offered : 0.0;

@@ -67,8 +67,7 @@ struct DegeneracyAwareConfig {
                     "min_eigenvalue", min_eigenvalue, "must be finite and >= 0");
     detail::require(std::isfinite(release_ratio) && release_ratio >= 1.0, kOwner, "release_ratio",
                     release_ratio, "must be finite and >= 1");
-    detail::require(release_frames >= 0, kOwner, "release_frames", release_frames,
-                    "must be >= 0");
+    detail::require(release_frames >= 0, kOwner, "release_frames", release_frames, "must be >= 0");
   }
 };
 
@@ -80,9 +79,9 @@ class DegeneracyProjection {
 
   /// Eigen-analysis of one Schur complement (translation or rotation).
   struct Block {
-    Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();      ///< descending (1/m² or 1/rad²)
-    Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity(); ///< columns, same order
-    int dropped = 0;                                            ///< directions projected out
+    Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();       ///< descending (1/m² or 1/rad²)
+    Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity();  ///< columns, same order
+    int dropped = 0;                                             ///< directions projected out
     /// The weakest direction (unit, largest component positive).
     Eigen::Vector3d weakest() const {
       Eigen::Vector3d v = eigenvectors.col(2);

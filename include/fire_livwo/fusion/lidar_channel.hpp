@@ -79,7 +79,8 @@ class LidarChannel {
     // The information of the geometry at the predicted state: what the detector and the
     // projection read (unweighted rows, before any robust weight or projection).
     const Mat3d& R = ctx.x->template get<nav::R_G_I>();
-    Matrix6 tilt_info = Matrix6::Zero();  // E[ΔJᵀΔJ] of the normals' noise (degeneracy_projection.hpp)
+    Matrix6 tilt_info =
+        Matrix6::Zero();  // E[ΔJᵀΔJ] of the normals' noise (degeneracy_projection.hpp)
     double sum_r2 = 0.0, sum_w = 0.0;
     Mat3d map_cov = Mat3d::Zero();
     for (const Association& a : assoc_) {
@@ -167,9 +168,8 @@ class LidarChannel {
       H = 0.5 * (H + H.transpose());
       g = lu.solve(g);
     }
-    acc.template add_information<PoseComponents>(projection_.project_information(H),
-                                                 projection_.project_gradient(g), k * cost, rows,
-                                                 rows);
+    acc.template add_information<PoseComponents>(
+        projection_.project_information(H), projection_.project_gradient(g), k * cost, rows, rows);
   }
 
   /// After the update: the report's final counts.
@@ -182,7 +182,9 @@ class LidarChannel {
   /// True when the channel added information to the last update.
   bool contributed() const { return !suppressed_ && weight_ > 0.0 && final_matched_ > 0; }
   /// The frame is inconsistent with the map: the residuals needed more than max_noise_scale.
-  bool inconsistent() const { return contributed() && noise_scale_ > config_.robust.max_noise_scale; }
+  bool inconsistent() const {
+    return contributed() && noise_scale_ > config_.robust.max_noise_scale;
+  }
 
   /// Pose information at the predicted state over (δθ, δp), raw (the detector's H_G).
   const Matrix6& prior_information() const { return prior_info_; }
@@ -277,9 +279,9 @@ class LidarChannel {
   Matrix6 map_pose_cov_ = Matrix6::Zero();  // P_m: the matched map's pose error (δθ, δp)
   DegeneracyProjection projection_;
   double weight_ = 1.0;
-  bool held_ = false;                      // a translation direction is held dropped
-  Vec3d held_dir_ = Vec3d::UnitX();        // that direction (G)
-  int above_ = 0;                          // frames its information exceeded the release level
+  bool held_ = false;                // a translation direction is held dropped
+  Vec3d held_dir_ = Vec3d::UnitX();  // that direction (G)
+  int above_ = 0;                    // frames its information exceeded the release level
   double noise_scale_ = 1.0;
   int final_matched_ = 0;
   bool suppressed_ = true;

@@ -49,16 +49,17 @@ struct LidarChannelConfig {
   LidarNoiseModel noise;                       ///< range / bearing noise of the LiDAR points
   double residual_variance_floor_m2 = 1.0e-3;  ///< added to every point-to-plane σ² (m²)
   /// While lost, each point searches planes as far as 3σ of the pose uncertainty moves it, at
-  /// most this far (m); 0 keeps the ordinary home-voxel search.
-  double lost_search_max_m = 1.5;
+  /// most this far (m; the search costs (2r/voxel + 1)³ voxel look-ups a point); 0 keeps the
+  /// ordinary home-voxel search.
+  double lost_search_max_m = 0.5;
   /// The map's positional uncertainty (each plane's scan-pose term, map/plane.hpp) is one error
   /// common to all of a scan's matches, not noise independent per point: the update is then
   /// bounded by it (see LidarChannel::accumulate). false: each residual's σ² carries the plane's
   /// pose term as independent noise (VoxelMapConfig::carry_pose_covariance decides whether the
   /// map keeps it at all).
   bool map_error_common = true;
-  RobustConfig robust;                 ///< IRLS weights and the consistency check
-  DegeneracyAwareConfig degeneracy;    ///< per-direction update
+  RobustConfig robust;               ///< IRLS weights and the consistency check
+  DegeneracyAwareConfig degeneracy;  ///< per-direction update
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
@@ -78,9 +79,9 @@ struct LidarChannelConfig {
                     "must be >= 1");
     detail::require(min_matched_points >= 1, kOwner, "min_matched_points", min_matched_points,
                     "must be >= 1");
-    detail::require(std::isfinite(min_match_ratio) && min_match_ratio >= 0.0 &&
-                        min_match_ratio <= 1.0,
-                    kOwner, "min_match_ratio", min_match_ratio, "must be in [0, 1]");
+    detail::require(
+        std::isfinite(min_match_ratio) && min_match_ratio >= 0.0 && min_match_ratio <= 1.0, kOwner,
+        "min_match_ratio", min_match_ratio, "must be in [0, 1]");
     detail::require(std::isfinite(residual_variance_floor_m2) && residual_variance_floor_m2 >= 0.0,
                     kOwner, "residual_variance_floor_m2", residual_variance_floor_m2,
                     "must be finite and >= 0");

@@ -39,10 +39,10 @@ struct LioConfig {
   ImuInitializerOptions initializer;  ///< static initialisation window and thresholds
   double imu_max_gap_s = 0.05;        ///< an IMU interval longer than this is reported as a gap (s)
 
-  LidarChannelConfig lidar;        ///< the LiDAR channel (filters, association, robust, degeneracy)
-  IeskfOptions ieskf{4, 1.0e-3};   ///< iterations and convergence (FAST-LIO2: ≤ 4, 1e-3)
-  VoxelMapConfig map;              ///< the VoxelMap (root voxel 0.5 m, paper §V-A)
-  LioInitialSigmas initial;        ///< prior at initialisation
+  LidarChannelConfig lidar;       ///< the LiDAR channel (filters, association, robust, degeneracy)
+  IeskfOptions ieskf{4, 1.0e-3};  ///< iterations and convergence (FAST-LIO2: ≤ 4, 1e-3)
+  VoxelMapConfig map;             ///< the VoxelMap (root voxel 0.5 m, paper §V-A)
+  LioInitialSigmas initial;       ///< prior at initialisation
   GeometricDegeneracyConfig detector;  ///< O_G / D_G of the geometric channels (eqs. 21–23)
   ModePolicyConfig policy;             ///< fusion mode and switching
   TrackingConfig tracking;             ///< tracking / degraded / lost

@@ -86,13 +86,13 @@ inline const char* to_string(LioNoUpdateReason r) {
 
 /// CPU time of each stage on the calling thread [ms] (independent of other load on the machine).
 struct LioStageTimes {
-  double propagate_ms = 0.0;   ///< IMU forward propagation to the scan end
-  double prepare_ms = 0.0;     ///< channels at the predicted state: filters, undistortion,
-                               ///< downsampling, association, information blocks
-  double detect_ms = 0.0;      ///< detectors and mode policy
-  double update_ms = 0.0;      ///< iterated update with re-association
-  double map_ms = 0.0;         ///< map insertion and sliding window
-  double total_ms = 0.0;       ///< the whole frame
+  double propagate_ms = 0.0;  ///< IMU forward propagation to the scan end
+  double prepare_ms = 0.0;    ///< channels at the predicted state: filters, undistortion,
+                              ///< downsampling, association, information blocks
+  double detect_ms = 0.0;     ///< detectors and mode policy
+  double update_ms = 0.0;     ///< iterated update with re-association
+  double map_ms = 0.0;        ///< map insertion and sliding window
+  double total_ms = 0.0;      ///< the whole frame
 };
 
 /// Result of Odometry::process() for one frame.
@@ -112,9 +112,9 @@ struct OdometryFrameResult {
   bool geometric_evaluated = false;     ///< a geometric channel had data (else O_G is not set)
   ModeDecision decision;                ///< mode and channel weights in force
   std::array<ChannelReport, kChannelKinds> channels{};  ///< per kind (has_data false if absent)
-  LidarPointCounts counts;       ///< LiDAR points in / dropped / used
-  LioStageTimes timing;          ///< per-stage time [ms]
-  PropagationReport propagation; ///< IMU steps, gaps
+  LidarPointCounts counts;                              ///< LiDAR points in / dropped / used
+  LioStageTimes timing;                                 ///< per-stage time [ms]
+  PropagationReport propagation;                        ///< IMU steps, gaps
   int imu_rejected = 0;          ///< IMU samples of this frame refused (NaN, stamp back)
   bool imu_gap = false;          ///< an IMU interval exceeded imu_max_gap_s
   bool usable = false;           ///< converged, consistent update with enough matches

@@ -50,14 +50,14 @@ inline const char* to_string(FusionMode m) {
 /// Parses a mode name ("lio", "base" or "liv", "livr", "livw", "livrw", "rio", "all", "full");
 /// throws std::invalid_argument naming the value and the accepted names.
 inline FusionMode parse_fusion_mode(const std::string& name) {
-  for (FusionMode m : {FusionMode::kLio, FusionMode::kLiv, FusionMode::kLivr, FusionMode::kLivw,
-                       FusionMode::kLivrw, FusionMode::kRio, FusionMode::kAll,
-                       FusionMode::kAdaptive}) {
+  for (FusionMode m :
+       {FusionMode::kLio, FusionMode::kLiv, FusionMode::kLivr, FusionMode::kLivw,
+        FusionMode::kLivrw, FusionMode::kRio, FusionMode::kAll, FusionMode::kAdaptive}) {
     if (name == to_string(m)) return m;
   }
   if (name == "liv") return FusionMode::kLiv;
-  throw std::invalid_argument("mode = '" + name +
-                              "': must be one of lio, base (liv), livr, livw, livrw, rio, all, full");
+  throw std::invalid_argument(
+      "mode = '" + name + "': must be one of lio, base (liv), livr, livw, livrw, rio, all, full");
 }
 
 /// Weight of every channel kind (0: off), indexed by ChannelKind.
@@ -183,8 +183,7 @@ class ModePolicy {
     const double th_v = config_.o_v_threshold, th_g = config_.o_g_threshold;
     const double h = config_.hysteresis;
     // NaN (no input) neither sets nor clears a flag.
-    d_v_.update(r.o_v < th_v, r.o_v > th_v * (1.0 + h), config_.enter_frames,
-                config_.leave_frames);
+    d_v_.update(r.o_v<th_v, r.o_v> th_v * (1.0 + h), config_.enter_frames, config_.leave_frames);
     d_g_.update(r.o_g >= th_g, r.o_g < th_g * (1.0 - h), config_.enter_frames,
                 config_.leave_frames);
     ModeDecision d;

@@ -119,15 +119,15 @@ class Odometry {
 
   void process_into(const LioFrame& frame, Result& result) {
     ++frames_;
-    feed_imu(frame, result);            // IMU in (static initialisation first)
+    feed_imu(frame, result);  // IMU in (static initialisation first)
     if (!accept_frame(frame, result)) return;
     if (!propagate(frame, result)) return;  // eq. (1), pose track for undistortion
-    prepare_channels(frame, result);    // undistort, associate at the predicted state
-    detect_and_decide(result);          // O_G (eqs. 21–23) → ModePolicy → weights
+    prepare_channels(frame, result);        // undistort, associate at the predicted state
+    detect_and_decide(result);              // O_G (eqs. 21–23) → ModePolicy → weights
     if (!map_built_) return build_map(result);
-    update(result);                     // one iterated update over the channels (eq. 4)
-    judge(result);                      // usable? tracking / degraded / lost
-    write_map(result);                  // only after a converged, consistent update
+    update(result);     // one iterated update over the channels (eq. 4)
+    judge(result);      // usable? tracking / degraded / lost
+    write_map(result);  // only after a converged, consistent update
   }
 
   void feed_imu(const LioFrame& frame, Result& result) {
@@ -251,8 +251,8 @@ class Odometry {
     ScopedStageTimer timer(result.timing.update_ms);
     const State x_prior = filter_->state();
     const Covariance P_prior = filter_->covariance();
-    result.update = std::apply(
-        [this](auto&... c) { return filter_->update(config_.ieskf, c...); }, channels_);
+    result.update =
+        std::apply([this](auto&... c) { return filter_->update(config_.ieskf, c...); }, channels_);
     bool inconsistent = false;
     for_each_channel([&](auto& c) {
       c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
@@ -266,8 +266,8 @@ class Odometry {
     }
     if (result.update.updated) {
       result.status = LioStatus::kOk;
-      result.reason = result.update.converged ? LioNoUpdateReason::kNone
-                                              : LioNoUpdateReason::kNotConverged;
+      result.reason =
+          result.update.converged ? LioNoUpdateReason::kNone : LioNoUpdateReason::kNotConverged;
     } else if (result.reason != LioNoUpdateReason::kInconsistent) {
       result.reason = no_update_reason(result);
     }

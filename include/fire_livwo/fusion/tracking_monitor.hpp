@@ -35,8 +35,8 @@ inline const char* to_string(TrackingState s) {
 
 /// Settings of the health monitor; keys under `tracking.` in docs/lio.md.
 struct TrackingConfig {
-  int lost_after_frames = 10;    ///< K: frames without a usable update before "lost"
-  int recover_after_frames = 3;  ///< usable updates in a row that end "lost"
+  int lost_after_frames = 10;        ///< K: frames without a usable update before "lost"
+  int recover_after_frames = 3;      ///< usable updates in a row that end "lost"
   double max_acc_bias_m_s2 = 0.5;    ///< |b_a| beyond this is a divergence (m/s²)
   double max_gyro_bias_rad_s = 0.1;  ///< |b_g| beyond this is a divergence (rad/s)
   /// On entering "lost" the pose covariance grows by these (1σ) so the widened association can
@@ -49,8 +49,8 @@ struct TrackingConfig {
     constexpr const char* kOwner = "TrackingConfig";
     detail::require(lost_after_frames >= 1, kOwner, "lost_after_frames", lost_after_frames,
                     "must be >= 1");
-    detail::require(recover_after_frames >= 1, kOwner, "recover_after_frames",
-                    recover_after_frames, "must be >= 1");
+    detail::require(recover_after_frames >= 1, kOwner, "recover_after_frames", recover_after_frames,
+                    "must be >= 1");
     const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
     detail::require(positive(max_acc_bias_m_s2), kOwner, "max_acc_bias_m_s2", max_acc_bias_m_s2,
                     "must be finite and > 0");

@@ -31,8 +31,8 @@ struct PlaneMatch {
   /// The plane's scan-pose term Σ_pose,Π (3×3, m², frame G; Plane::pose_covariance): the
   /// positional uncertainty of the map there, common to every point matched with the plane.
   Eigen::Matrix3d plane_pose_covariance = Eigen::Matrix3d::Zero();
-  double distance_m = 0.0;     ///< signed distance d = nᵀ(p − q) (m)
-  double sigma_sq_m2 = 0.0;    ///< σ² = J Σ_{n,q} Jᵀ + nᵀ(Σ_p + Σ_pose,Π)n of d (m²), gate Σ_p
+  double distance_m = 0.0;  ///< signed distance d = nᵀ(p − q) (m)
+  double sigma_sq_m2 = 0.0;  ///< σ² = J Σ_{n,q} Jᵀ + nᵀ(Σ_p + Σ_pose,Π)n of d (m²), gate Σ_p
   double likelihood = 0.0;     ///< exp(−d²/2σ²)/σ, the score used to pick the best plane
   VoxelKey voxel;              ///< root voxel that holds the plane
   int layer = 0;               ///< octree layer of the plane (0 = root voxel)

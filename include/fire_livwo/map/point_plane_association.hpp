@@ -85,11 +85,10 @@ inline bool associate_point_to_plane(const VoxelMap& map, const Vec3d& p_I, cons
   if (!(std::abs(n_norm - 1.0) < 1e-3)) return false;
   out.normal_G = out.match.normal / n_norm;
   out.center_G = out.match.center;
-  const double var =
-      point_to_plane_variance(out.normal_G, out.center_G, out.match.plane_covariance, p_G,
-                              cov_meas) +
-      (options.include_plane_pose_term ? out.match.plane_pose_variance_m2 : 0.0) +
-      options.variance_floor_m2;
+  const double var = point_to_plane_variance(out.normal_G, out.center_G, out.match.plane_covariance,
+                                             p_G, cov_meas) +
+                     (options.include_plane_pose_term ? out.match.plane_pose_variance_m2 : 0.0) +
+                     options.variance_floor_m2;
   if (!(var > 0.0) || !std::isfinite(var)) return false;
   out.sigma_m = std::sqrt(var);
   out.distance_m = out.match.distance_m;
