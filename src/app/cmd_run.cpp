@@ -54,6 +54,7 @@ struct RunOptions {
   int max_points = 0;
   double min_intensity = 0.0;
   bool plain_update = false;  // degeneracy-aware update off (the plain update, for comparison)
+  bool map_error_independent = false;  // the map's pose term as independent per-point noise
 };
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
@@ -97,6 +98,7 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
   if (o.max_points > 0) c.lidar.max_update_points = o.max_points;
   c.lidar.min_intensity = o.min_intensity;
   c.lidar.degeneracy.enabled = !o.plain_update;
+  c.lidar.map_error_common = !o.map_error_independent;
   try {
     c.policy.mode = parse_fusion_mode(o.mode);
   } catch (const std::invalid_argument& e) {
@@ -209,6 +211,8 @@ void add_run(CLI::App& sub) {
       ->check(CLI::NonNegativeNumber);
   sub.add_flag("--plain-update", o->plain_update,
                "degeneracy-aware update off: every direction receives the LiDAR information");
+  sub.add_flag("--map-error-independent", o->map_error_independent,
+               "the map's pose uncertainty as independent noise per point (not one common offset)");
   sub.callback([o] { run(*o); });
 }
 
