@@ -7,29 +7,20 @@
 
 #include <CLI/CLI.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #include <fire_livwo/fusion/lio_odometry.hpp>
 #include <fire_livwo/io/bag_io.hpp>
-#include <fire_livwo/io/calibration_io.hpp>
-#include <fire_livwo/io/csv_io.hpp>
 #include <fire_livwo/io/tum_io.hpp>
 #include <fire_livwo/map/pcd_io.hpp>
-#include <fire_livwo/sim/scenario.hpp>
-#include <fire_livwo/sim/simulator.hpp>
 
 #include "command_registry.hpp"
 #include "run_report.hpp"

@@ -36,12 +36,12 @@ void LidarPreprocessor::filter(const LidarScan& scan, LidarPointCounts& counts) 
     raw_L_.push_back(p);
     point_times_.push_back(scan.t + static_cast<double>(lp.time_offset));
   }
-  points_L_ = raw_L_;
   counts.valid = raw_L_.size();
 }
 
 void LidarPreprocessor::undistort_and_sample(const PoseTrack& track, double t_end,
                                              LidarPointCounts& counts) {
+  points_L_.resize(raw_L_.size());
   {
     Undistorter undistort(track, t_end, T_I_L_);
     for (std::size_t i = 0; i < points_L_.size(); ++i) {

@@ -6,8 +6,8 @@
 #include <fire_livwo/core/imu_propagator.hpp>
 #include <fire_livwo/testing/random_state.hpp>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <functional>
@@ -139,7 +139,8 @@ TEST(AugmentedProcessModel, ExtraVarianceGrowsAsRandomWalk) {
   }
   const Eigen::Matrix<double, n, n> P_extra = P.block<n, n>(o, o);
   EXPECT_LT((P_extra.diagonal() - expected).cwiseQuotient(expected).cwiseAbs().maxCoeff(), 1e-12)
-      << P_extra.diagonal().transpose() << "\n" << expected.transpose();
+      << P_extra.diagonal().transpose() << "\n"
+      << expected.transpose();
   EXPECT_EQ((P_extra - Eigen::Matrix<double, n, n>(P_extra.diagonal().asDiagonal())).norm(), 0.0);
   EXPECT_EQ((P.block<o, n>(0, o).norm()), 0.0);  // not coupled to the navigation part
   // The growth is real: the inverse exposure variance went from 0.01 to 0.01 + 0.0004·2.
@@ -227,8 +228,8 @@ void expect_invalid(const std::function<void()>& f, const std::string& a, const 
 
 TEST(AugmentedProcessModel, ConfigurationIsValidatedNamingComponentAndValue) {
   expect_invalid([] { fl::ComponentSigmas<Aug>().set<p_I_W>(-0.5); }, "p_I_W", "-0.5");
-  expect_invalid([] { fl::ComponentSigmas<Aug>().set<inv_exposure>(std::nan("")); },
-                 "inv_exposure", "nan");
+  expect_invalid([] { fl::ComponentSigmas<Aug>().set<inv_exposure>(std::nan("")); }, "inv_exposure",
+                 "nan");
   expect_invalid([] { fl::ComponentSigmas<Aug>().set("wheel_scal", 0.1); }, "wheel_scal", "name");
   expect_invalid([] { fl::ComponentSigmas<Aug>().set("wheel_scale", -2.0); }, "wheel_scale", "-2");
   expect_invalid(

@@ -6,8 +6,8 @@
 #include <fire_livwo/factors/position_factor.hpp>
 #include <fire_livwo/testing/random_state.hpp>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <limits>
 #include <random>
@@ -127,8 +127,9 @@ TEST(Ieskf, LinearMeasurementEqualsClosedFormKalmanFilter) {
     EXPECT_LT((x_it - x_kf).cwiseAbs().maxCoeff(), 1e-10) << "trial " << trial;
     EXPECT_LT((filter.covariance() - P_kf).cwiseAbs().maxCoeff(), 1e-10) << "trial " << trial;
     // The reported information is HᵀR⁻¹H.
-    EXPECT_LT((result.information - Hfull.transpose() * Rfull.inverse() * Hfull).cwiseAbs().maxCoeff(),
-              1e-9);
+    EXPECT_LT(
+        (result.information - Hfull.transpose() * Rfull.inverse() * Hfull).cwiseAbs().maxCoeff(),
+        1e-9);
   }
 }
 
@@ -213,7 +214,8 @@ TEST(Ieskf, NoUsableMeasurementLeavesTheFilterUntouched) {
 // re-associates at every iteration.
 struct CountingModel {
   int calls = 0;
-  void accumulate(const LinearState& x, int /*iteration*/, fl::InformationAccumulator<LinearState>& acc) {
+  void accumulate(const LinearState& x, int /*iteration*/,
+                  fl::InformationAccumulator<LinearState>& acc) {
     ++calls;
     FlakyFactor f;
     f.z = 0.5;
@@ -239,7 +241,8 @@ TEST(Ieskf, AcceptsRangesSingleFactorsAndMeasurementModels) {
 }
 
 TEST(Ieskf, PredictRejectsBadTimeStepsAndInputs) {
-  fl::IteratedEskf<fl::NavState> filter(fl::NavState{}, fl::NavState::Covariance::Identity() * 1e-3);
+  fl::IteratedEskf<fl::NavState> filter(fl::NavState{},
+                                        fl::NavState::Covariance::Identity() * 1e-3);
   const fl::ImuProcessModel model;
   const fl::ImuInput u = fl::ImuInput::held(fl::Vec3d::Zero(), fl::Vec3d(0, 0, 9.81));
   const fl::NavState before = filter.state();
@@ -285,7 +288,8 @@ TEST(Covariance, RepairSymmetrisesAndClampsAndReports) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(P);
   Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
   lambda(0) = -0.5;  // indefinite
-  Eigen::Matrix<double, 6, 6> N = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
+  Eigen::Matrix<double, 6, 6> N =
+      eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
   const auto h2 = fl::repair_covariance(N);
   EXPECT_TRUE(h2.not_positive_definite);
   EXPECT_NEAR(h2.min_eigenvalue, -0.5, 1e-9);
@@ -457,7 +461,8 @@ TEST(IeskfTransport, PosteriorCovarianceLivesInTheTangentOfTheEstimate) {
   for (int i = 0; i < 6; ++i) {
     fl::PoseState::Tangent e = fl::PoseState::Tangent::Zero();
     e(i) = h;
-    Jn.col(i) = (prior.plus(delta + e).minus(x_post) - prior.plus(delta - e).minus(x_post)) / (2 * h);
+    Jn.col(i) =
+        (prior.plus(delta + e).minus(x_post) - prior.plus(delta - e).minus(x_post)) / (2 * h);
   }
   const fl::PoseState::Covariance P_num = Jn * Ninv * Jn.transpose();
 

@@ -6,8 +6,8 @@
 #include <fire_livwo/core/undistortion.hpp>
 #include <fire_livwo/testing/random_state.hpp>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <limits>
 #include <random>
@@ -93,7 +93,8 @@ TEST(ImuInitializer, RecoversGravityDirectionAndGyroBias) {
   ASSERT_EQ(st, fl::ImuInitStatus::kReady);
   const fl::ImuInitialization& r = init.result();
   // Roll and pitch are observable: the body's view of "up" must match.
-  EXPECT_LT((r.R_G_I.transpose() * Vec3d::UnitZ() - R_true.transpose() * Vec3d::UnitZ()).norm(), 5e-3);
+  EXPECT_LT((r.R_G_I.transpose() * Vec3d::UnitZ() - R_true.transpose() * Vec3d::UnitZ()).norm(),
+            5e-3);
   EXPECT_LT((r.gyro_bias - bg).norm(), 5e-4);  // σ/√N ≈ 1e-4 per axis
   EXPECT_DOUBLE_EQ(r.acc_unit_scale, 1.0);
   EXPECT_NEAR(r.measured_gravity_m_s2, 9.81, 0.02);
@@ -172,9 +173,10 @@ struct PropagationErrors {
 PropagationErrors propagation_errors(const AnalyticMotion& m, double rate_hz, double T) {
   const NavState x = propagate_analytic(m, rate_hz, T);
   const NavState truth = m.state(T);
-  return {(x.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm(),
-          (x.get<fl::nav::v_G>() - truth.get<fl::nav::v_G>()).norm(),
-          so3::Log<double>(truth.get<fl::nav::R_G_I>().transpose() * x.get<fl::nav::R_G_I>()).norm()};
+  return {
+      (x.get<fl::nav::p_G_I>() - truth.get<fl::nav::p_G_I>()).norm(),
+      (x.get<fl::nav::v_G>() - truth.get<fl::nav::v_G>()).norm(),
+      so3::Log<double>(truth.get<fl::nav::R_G_I>().transpose() * x.get<fl::nav::R_G_I>()).norm()};
 }
 
 // Constant body rate and constant world acceleration: the trapezoid on the world acceleration
@@ -378,8 +380,9 @@ TEST(PoseTrack, RateAndVelocityAtAnyTime) {
     const fl::Pose a = track.pose_at(t - h), b = track.pose_at(t + h);
     if (track.segment(t - h) == track.segment(t + h)) {
       EXPECT_LT((track.velocity_at(t) - (b.p - a.p) / (2 * h)).norm(), 1e-7) << "t=" << t;
-      EXPECT_LT((track.angular_rate_at(t) - so3::Log<double>(a.R.transpose() * b.R) / (2 * h)).norm(),
-                1e-7)
+      EXPECT_LT(
+          (track.angular_rate_at(t) - so3::Log<double>(a.R.transpose() * b.R) / (2 * h)).norm(),
+          1e-7)
           << "t=" << t;
     }
   }

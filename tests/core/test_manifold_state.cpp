@@ -4,8 +4,8 @@
 #include <fire_livwo/core/navigation_state.hpp>
 #include <fire_livwo/testing/random_state.hpp>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <limits>
@@ -85,10 +85,10 @@ TEST(ManifoldState, PlusIsRightPerturbation) {
   d.segment<3>(0) = fl::Vec3d(0.1, -0.2, 0.05);
   d.segment<3>(3) = fl::Vec3d(1.0, 2.0, 3.0);
   const NavState y = x.plus(d);
-  EXPECT_LT((y.get<fl::nav::R_G_I>() -
-             x.get<fl::nav::R_G_I>() * fl::so3::Exp(fl::Vec3d(0.1, -0.2, 0.05)))
-                .norm(),
-            1e-14);
+  EXPECT_LT(
+      (y.get<fl::nav::R_G_I>() - x.get<fl::nav::R_G_I>() * fl::so3::Exp(fl::Vec3d(0.1, -0.2, 0.05)))
+          .norm(),
+      1e-14);
   EXPECT_LT((y.get<fl::nav::p_G_I>() - x.get<fl::nav::p_G_I>() - fl::Vec3d(1, 2, 3)).norm(), 1e-14);
 }
 
@@ -171,7 +171,7 @@ TEST(ManifoldState, ConvergenceScalesFollowTheComponents) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(s(i), 1.0) << i;
   for (int i = 6; i < 18; ++i) EXPECT_EQ(s(i), inf) << i;
   for (int i = 18; i < 21; ++i) EXPECT_EQ(s(i), 1.0) << i;  // p_I_W: metres
-  EXPECT_EQ(s(21), 0.01);                                     // wheel_scale: declared
+  EXPECT_EQ(s(21), 0.01);                                   // wheel_scale: declared
   for (int i = 22; i < 25; ++i) EXPECT_EQ(s(i), 1.0) << i;  // R_I_W: rad
 }
 

@@ -103,7 +103,8 @@ TEST(LioBadInput, ConfigErrorsNameKeyAndValue) {
     c.validate();
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("LidarChannelConfig.downsample_voxel_m = -1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("LidarChannelConfig.downsample_voxel_m = -1"),
+              std::string::npos)
         << e.what();
   }
   LioConfig d;

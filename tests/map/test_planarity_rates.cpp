@@ -90,9 +90,9 @@ TEST_F(PlanarityRates, RootNodes) {
   const Rates a = measure(absolute_, 0.5, points_at(0), kTrials, 1);
   EXPECT_LT(r.random, 0.16);
   EXPECT_GT(r.plane, 0.92);
-  EXPECT_GT(a.random, 0.25);              // the absolute test alone accepts a quarter of clouds
-  EXPECT_LT(r.random, 0.6 * a.random);    // ... and the noise test removes most of them
-  EXPECT_GT(r.plane, a.plane - 0.01);     // without losing planes
+  EXPECT_GT(a.random, 0.25);            // the absolute test alone accepts a quarter of clouds
+  EXPECT_LT(r.random, 0.6 * a.random);  // ... and the noise test removes most of them
+  EXPECT_GT(r.plane, a.plane - 0.01);   // without losing planes
 }
 
 // Measured: ours random 10.5 %, planes 83.1 % (11 points); at 21 points random 0.8 %, planes

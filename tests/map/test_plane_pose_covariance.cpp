@@ -87,13 +87,14 @@ Nees run(unsigned seed, int draws) {
     // The overconfident variants would not pass the gate: their σ² is computed directly.
     const Plane& pd = dp[0].plane;
     const double dd = pd.normal.dot(x - pd.center);
-    out.dropped += dd * dd / (point_to_plane_variance(pd.normal, pd.center, pd.covariance, x,
-                                                      Eigen::Matrix3d::Zero()) +
-                              pd.pose_variance_m2);
+    out.dropped +=
+        dd * dd /
+        (point_to_plane_variance(pd.normal, pd.center, pd.covariance, x, Eigen::Matrix3d::Zero()) +
+         pd.pose_variance_m2);
     const double d_old = old_plane.normal.dot(x - old_plane.center);
-    out.per_point += d_old * d_old / point_to_plane_variance(old_plane.normal, old_plane.center,
-                                                             old_plane.covariance, x,
-                                                             Eigen::Matrix3d::Zero());
+    out.per_point += d_old * d_old /
+                     point_to_plane_variance(old_plane.normal, old_plane.center,
+                                             old_plane.covariance, x, Eigen::Matrix3d::Zero());
     ++out.draws;
   }
   out.carried /= out.draws;
@@ -104,9 +105,10 @@ Nees run(unsigned seed, int draws) {
 
 TEST(PlanePoseCovariance, CarriedOnceIsConsistent) {
   const Nees n = run(5, 1000);
-  std::printf("mean NEES of the plane distance over %d draws: carried %.2f, dropped %.2f, "
-              "per point / N %.2f\n",
-              n.draws, n.carried, n.dropped, n.per_point);
+  std::printf(
+      "mean NEES of the plane distance over %d draws: carried %.2f, dropped %.2f, "
+      "per point / N %.2f\n",
+      n.draws, n.carried, n.dropped, n.per_point);
   ASSERT_GT(n.draws, 900);
   EXPECT_GT(n.carried, 0.8);
   EXPECT_LT(n.carried, 1.25);
@@ -136,7 +138,8 @@ TEST(PlanePoseCovariance, PlaneCarriesTheMeanPoseTermAndFitsSensorNoiseOnly) {
   EXPECT_TRUE(pw[0].plane.covariance.isApprox(p0[0].plane.covariance, 1e-9));
   EXPECT_TRUE(p0[0].plane.pose_covariance.isZero(0.0));
   Eigen::Matrix3d mean = Eigen::Matrix3d::Zero();
-  for (const auto& p_S : scan) mean += to_world(p_S, lidar.covariance(p_S), pose, PointSource::kLidar).cov_pose_G;
+  for (const auto& p_S : scan)
+    mean += to_world(p_S, lidar.covariance(p_S), pose, PointSource::kLidar).cov_pose_G;
   mean /= static_cast<double>(scan.size());
   EXPECT_TRUE(pw[0].plane.pose_covariance.isApprox(mean, 1e-9));
   const Eigen::Vector3d& n = pw[0].plane.normal;

@@ -82,9 +82,8 @@ TEST(PointPlaneAssociation, EqualsTheMapQueryWithTheDocumentedGateAndSigma) {
     // σ² = J_nq Σ_nq J_nqᵀ + nᵀ (R Σ_I Rᵀ + Σ_pose,Π) n + floor, written out here.
     Eigen::Matrix<double, 6, 1> J;
     J << p_G - ref.center, -ref.normal;
-    const double s2 = J.dot(ref.plane_covariance * J) +
-                      ref.normal.dot(cov_meas * ref.normal) + ref.plane_pose_variance_m2 +
-                      opt.variance_floor_m2;
+    const double s2 = J.dot(ref.plane_covariance * J) + ref.normal.dot(cov_meas * ref.normal) +
+                      ref.plane_pose_variance_m2 + opt.variance_floor_m2;
     EXPECT_NEAR(a.sigma_m * a.sigma_m, s2, 1e-12 * s2);
     EXPECT_LT(a.sigma_m * a.sigma_m, ref.sigma_sq_m2 + opt.variance_floor_m2 + 1e-15);
   }
@@ -96,7 +95,7 @@ TEST(PointPlaneAssociation, PoseTermWidensTheGateButNotTheWeight) {
   const Mat3d R = Mat3d::Identity();
   const Vec3d t = Vec3d::Zero();
   const Mat3d cov_I = Mat3d::Identity() * 1e-6;  // 1 mm
-  const Vec3d p_I(1.1, 0.9, 0.25 + 0.05);         // 5 cm above the floor: ≫ 3σ of the noise
+  const Vec3d p_I(1.1, 0.9, 0.25 + 0.05);        // 5 cm above the floor: ≫ 3σ of the noise
   const PointPlaneAssociationOptions opt;
   PointPlaneAssociation a;
   EXPECT_FALSE(associate_point_to_plane(map, p_I, cov_I, R, t, Mat6d::Zero(), opt, a));
@@ -120,26 +119,26 @@ TEST(PointPlaneAssociation, WideSearchReachesPlanesSeveralVoxelsAway) {
   P.diagonal() << 1e-8, 1e-8, 1e-8, 0.16, 0.16, 0.16;  // 0.4 m position σ
   PointPlaneAssociationOptions opt;
   PointPlaneAssociation a;
-  EXPECT_FALSE(associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P,
-                                        opt, a));  // find_plane: home voxel + fallback only
+  EXPECT_FALSE(associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P, opt,
+                                        a));  // find_plane: home voxel + fallback only
   opt.max_search_m = 1.0;
-  ASSERT_TRUE(associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P, opt,
-                                       a));
+  ASSERT_TRUE(
+      associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P, opt, a));
   EXPECT_TRUE(a.match.from_neighbor);
   EXPECT_EQ(a.match.voxel.z, 0);
   EXPECT_NEAR(a.distance_m, 1.05, 0.02);
   // The search radius is min(3σ, max_search_m): 0.5 m does not reach the floor.
   opt.max_search_m = 0.5;
-  EXPECT_FALSE(associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P,
-                                        opt, a));
+  EXPECT_FALSE(
+      associate_point_to_plane(map, p_I, cov_I, Mat3d::Identity(), Vec3d::Zero(), P, opt, a));
   // With a zero pose covariance max_search_m is ignored (plain find_plane).
   opt.max_search_m = 1.0;
   const Vec3d near_floor(1.1, 1.1, 0.255);
   const Mat3d cov_1cm = Mat3d::Identity() * 1e-4;
   PlaneMatch ref;
   ASSERT_TRUE(map.find_plane(near_floor, cov_1cm, ref));
-  ASSERT_TRUE(associate_point_to_plane(map, near_floor, cov_1cm, Mat3d::Identity(),
-                                       Vec3d::Zero(), Mat6d::Zero(), opt, a));
+  ASSERT_TRUE(associate_point_to_plane(map, near_floor, cov_1cm, Mat3d::Identity(), Vec3d::Zero(),
+                                       Mat6d::Zero(), opt, a));
   EXPECT_EQ(a.match.voxel, ref.voxel);
 }
 

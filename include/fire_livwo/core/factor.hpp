@@ -14,7 +14,8 @@
 ///     // The same residual templated on the scalar (State::Scalar may be ceres::Jet), so tests
 ///     // compare the analytic Jacobian with autodiff (include/fire_livwo/testing/).
 ///     template <class State>
-///     bool residual(const State& x, Eigen::Matrix<typename State::Scalar, kResidualDim, 1>& r) const;
+///     bool residual(const State& x, Eigen::Matrix<typename State::Scalar, kResidualDim, 1>& r)
+///     const;
 ///   };
 ///
 /// Residuals are whitened (unit information) as in Ceres cost functions, so the filter accumulates

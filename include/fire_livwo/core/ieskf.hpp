@@ -56,16 +56,16 @@ struct IeskfOptions {
 
 /// Why a prediction was not applied.
 enum class PredictStatus {
-  kApplied,           ///< state and covariance propagated
-  kNonPositiveDt,     ///< Δt ≤ 0 or not finite (e.g. a time stamp that went backwards)
-  kRejectedInput,     ///< the model refused the input (non-finite sample)
-  kNonFiniteResult,   ///< propagation produced NaN/Inf; state kept as it was
+  kApplied,          ///< state and covariance propagated
+  kNonPositiveDt,    ///< Δt ≤ 0 or not finite (e.g. a time stamp that went backwards)
+  kRejectedInput,    ///< the model refused the input (non-finite sample)
+  kNonFiniteResult,  ///< propagation produced NaN/Inf; state kept as it was
 };
 
 /// Outcome of IteratedEskf::predict().
 struct PredictResult {
   PredictStatus status = PredictStatus::kApplied;  ///< what happened
-  CovarianceHealth covariance;                      ///< what the covariance repair found
+  CovarianceHealth covariance;                     ///< what the covariance repair found
   /// True when the state was propagated.
   bool applied() const { return status == PredictStatus::kApplied; }
 };
@@ -73,14 +73,14 @@ struct PredictResult {
 /// Outcome of IteratedEskf::update().
 template <int Dof>
 struct UpdateResult {
-  bool updated = false;        ///< the state changed (at least one residual was used)
-  bool converged = false;      ///< the last step was below the convergence threshold
-  int iterations = 0;          ///< linearizations performed
-  double initial_cost = 0.0;   ///< χ² of measurements + prior at the predicted state
-  double final_cost = 0.0;     ///< χ² at the last linearization point
-  AccumulationCounts counts;   ///< what the last iteration used and skipped
-  bool solver_failed = false;  ///< the normal equations were singular/non-finite; state restored
-  CovarianceHealth covariance; ///< what the posterior covariance repair found
+  bool updated = false;         ///< the state changed (at least one residual was used)
+  bool converged = false;       ///< the last step was below the convergence threshold
+  int iterations = 0;           ///< linearizations performed
+  double initial_cost = 0.0;    ///< χ² of measurements + prior at the predicted state
+  double final_cost = 0.0;      ///< χ² at the last linearization point
+  AccumulationCounts counts;    ///< what the last iteration used and skipped
+  bool solver_failed = false;   ///< the normal equations were singular/non-finite; state restored
+  CovarianceHealth covariance;  ///< what the posterior covariance repair found
   /// max_i |δ_i| / s_i of the last step (the quantity compared with convergence_threshold).
   double last_step = 0.0;
   /// Measurement information HᵀR⁻¹H at the final linearization (input of the degeneracy

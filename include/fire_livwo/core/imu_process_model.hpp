@@ -141,10 +141,14 @@ class ImuProcessModel {
     G.template block<3, 3>(kBg, 6) = I3;
     G.template block<3, 3>(kBa, 9) = I3;
     Eigen::Matrix<double, 12, 1> var;
-    var.template segment<3>(0).setConstant(noise_.gyro_noise_density * noise_.gyro_noise_density / dt);
-    var.template segment<3>(3).setConstant(noise_.acc_noise_density * noise_.acc_noise_density / dt);
-    var.template segment<3>(6).setConstant(noise_.gyro_bias_random_walk * noise_.gyro_bias_random_walk * dt);
-    var.template segment<3>(9).setConstant(noise_.acc_bias_random_walk * noise_.acc_bias_random_walk * dt);
+    var.template segment<3>(0).setConstant(noise_.gyro_noise_density * noise_.gyro_noise_density /
+                                           dt);
+    var.template segment<3>(3).setConstant(noise_.acc_noise_density * noise_.acc_noise_density /
+                                           dt);
+    var.template segment<3>(6).setConstant(noise_.gyro_bias_random_walk *
+                                           noise_.gyro_bias_random_walk * dt);
+    var.template segment<3>(9).setConstant(noise_.acc_bias_random_walk *
+                                           noise_.acc_bias_random_walk * dt);
     Q.noalias() = G * var.asDiagonal() * G.transpose();
 
     // State.

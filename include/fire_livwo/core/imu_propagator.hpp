@@ -26,10 +26,10 @@ namespace fire_livwo {
 
 /// What one propagate_to() call did; nothing is dropped silently.
 struct PropagationReport {
-  int steps = 0;              ///< predict() calls applied
-  int failed_steps = 0;       ///< predict() calls refused; their end samples were dropped
-  double max_step_s = 0.0;    ///< longest interval propagated [s]
-  bool gap_exceeded = false;  ///< some attempted interval was longer than max_gap_s (IMU dropout)
+  int steps = 0;                ///< predict() calls applied
+  int failed_steps = 0;         ///< predict() calls refused; their end samples were dropped
+  double max_step_s = 0.0;      ///< longest interval propagated [s]
+  bool gap_exceeded = false;    ///< some attempted interval was longer than max_gap_s (IMU dropout)
   bool target_in_past = false;  ///< t_target was before the filter time: nothing done
   bool reached_target = false;  ///< the filter state is at t_target after the call
   double t_reached = 0.0;       ///< time of the filter state after the call [s] (= time())
@@ -122,8 +122,7 @@ class ImuPropagator {
       // The final knot holds the motion of the sample in force at the reached time, so rates and
       // velocities at (and just beyond) the end come from the last reading, not from zero motion.
       const State& x = filter.state();
-      const ImuIntervalMotion m =
-          model.motion(x, ImuInput::held(current_.gyro, current_.acc), 0.0);
+      const ImuIntervalMotion m = model.motion(x, ImuInput::held(current_.gyro, current_.acc), 0.0);
       track->push_back(knot(x, t_, m));
     }
     return report;

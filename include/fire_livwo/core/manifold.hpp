@@ -117,8 +117,8 @@ namespace detail {
 template <class Tag, class = void>
 struct has_convergence_scale : std::false_type {};
 template <class Tag>
-struct has_convergence_scale<Tag, std::void_t<decltype(Tag::kConvergenceScale)>>
-    : std::true_type {};
+struct has_convergence_scale<Tag, std::void_t<decltype(Tag::kConvergenceScale)>> : std::true_type {
+};
 template <class M, class = void>
 struct is_vector_space : std::false_type {};
 template <class M>

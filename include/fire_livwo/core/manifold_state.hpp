@@ -2,10 +2,10 @@
 /// @file A compile-time composite state: a tuple of named manifold components with constexpr
 /// tangent offsets, component-wise ⊞ / ⊟, and named access.
 ///
-///   struct p_G_I : Component<EuclideanManifold<3>> { static constexpr const char* kName = "p_G_I"; };
-///   using PoseState = ManifoldState<double, R_G_I, p_G_I>;      // 6 DoF
-///   x.get<p_G_I>() = ...;  PoseState::offset<p_G_I>() == 3;
-///   using Augmented = ExtendState<NavState, p_I_W, wheel_scale>;  // no edit of the core needed
+///   struct p_G_I : Component<EuclideanManifold<3>> { static constexpr const char* kName = "p_G_I";
+///   }; using PoseState = ManifoldState<double, R_G_I, p_G_I>;      // 6 DoF x.get<p_G_I>() = ...;
+///   PoseState::offset<p_G_I>() == 3; using Augmented = ExtendState<NavState, p_I_W, wheel_scale>;
+///   // no edit of the core needed
 ///
 /// The tangent vector is the concatenation of the component tangents in declaration order.
 
@@ -150,8 +150,8 @@ class ManifoldState {
   /// Per-DoF convergence scales (convergence_scale<Tag>() repeated over each component's DoF).
   static Eigen::Matrix<double, kDof, 1> convergence_scales() {
     Eigen::Matrix<double, kDof, 1> s;
-    ((s.template segment<Tags::Manifold::kDof>(offset<Tags>()).setConstant(
-         convergence_scale<Tags>())),
+    ((s.template segment<Tags::Manifold::kDof>(offset<Tags>())
+          .setConstant(convergence_scale<Tags>())),
      ...);
     return s;
   }
@@ -238,9 +238,7 @@ class ManifoldState {
   }
 
   /// True when no component holds NaN or Inf.
-  bool all_finite() const {
-    return all_finite_impl(std::index_sequence_for<Tags...>{});
-  }
+  bool all_finite() const { return all_finite_impl(std::index_sequence_for<Tags...>{}); }
 
   /// Re-projects manifold components (e.g. rotations) that drifted by rounding.
   void normalize() { normalize_impl(std::index_sequence_for<Tags...>{}); }
@@ -250,8 +248,7 @@ class ManifoldState {
   void plus_impl(const Eigen::MatrixBase<Derived>& delta, ManifoldState& out,
                  std::index_sequence<I...>) const {
     ((std::get<I>(out.values_) = Tags::Manifold::template plus<Scalar>(
-          std::get<I>(values_),
-          delta.template segment<Tags::Manifold::kDof>(offset<Tags>()))),
+          std::get<I>(values_), delta.template segment<Tags::Manifold::kDof>(offset<Tags>()))),
      ...);
   }
   template <std::size_t... I>
@@ -262,8 +259,7 @@ class ManifoldState {
   }
   template <std::size_t... I>
   void d_minus_impl(const ManifoldState& y, Covariance& J, std::index_sequence<I...>) const {
-    ((J.template block<Tags::Manifold::kDof, Tags::Manifold::kDof>(offset<Tags>(),
-                                                                  offset<Tags>()) =
+    ((J.template block<Tags::Manifold::kDof, Tags::Manifold::kDof>(offset<Tags>(), offset<Tags>()) =
           Tags::Manifold::template d_minus_d_x<Scalar>(std::get<I>(values_),
                                                        std::get<I>(y.values_))),
      ...);
@@ -285,8 +281,8 @@ class ManifoldState {
     using M = typename Tag::Manifold;
     if constexpr (!detail::is_vector_space<M>::value) {
       constexpr int o = offset<Tag>();
-      const Eigen::Matrix<Scalar, M::kDof, M::kDof> J = M::template transport<Scalar>(
-          std::get<I>(values_), delta.template segment<M::kDof>(o));
+      const Eigen::Matrix<Scalar, M::kDof, M::kDof> J =
+          M::template transport<Scalar>(std::get<I>(values_), delta.template segment<M::kDof>(o));
       P.template middleRows<M::kDof>(o) = (J * P.template middleRows<M::kDof>(o)).eval();
       P.template middleCols<M::kDof>(o) =
           (P.template middleCols<M::kDof>(o) * J.transpose()).eval();

@@ -1,6 +1,7 @@
 #pragma once
-/// @file The navigation state of the paper, eq. (2): x = [R_G_I, p_G_I, v_G, b_g, b_a, g_G], 18 DoF.
-/// Augmented states append components with ExtendState<NavState, ...> (see manifold_state.hpp).
+/// @file The navigation state of the paper, eq. (2): x = [R_G_I, p_G_I, v_G, b_g, b_a, g_G], 18
+/// DoF. Augmented states append components with ExtendState<NavState, ...> (see
+/// manifold_state.hpp).
 ///
 /// Convergence of the iterated update (convergence_scale()) is judged on the pose: R_G_I in rad
 /// and p_G_I in m (scale 1). v_G, b_g, b_a and g_G are left out: the residuals of eq. (4) are

@@ -137,7 +137,7 @@ class LidarChannel {
     const Vec3d& t = x.template get<nav::p_G_I>();
     Matrix6 H = Matrix6::Zero();
     Vector6 g = Vector6::Zero();
-    double sum_w = 0.0, sum_wr2 = 0.0, cost = 0.0;
+    double sum_w = 0.0, cost = 0.0;  // Σ w, Σ w r²
     const double c = config_.robust.cauchy_scale;
     for (const Association& a : assoc_) {
       const double r = a.inv_sigma * a.n.dot(R * a.p_I + t - a.q);
@@ -149,12 +149,11 @@ class LidarChannel {
       H.noalias() += w * J * J.transpose();
       g.noalias() += (w * r) * J;
       sum_w += w;
-      sum_wr2 += w * r * r;
       cost += w * r * r;
     }
     const int rows = static_cast<int>(assoc_.size());
     if (rows == 0 || !(sum_w > 0.0)) return;
-    noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, sum_wr2 / sum_w) : 1.0;
+    noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, cost / sum_w) : 1.0;
     const double k = weight_ / noise_scale_;
     final_matched_ = rows;
     H *= k;

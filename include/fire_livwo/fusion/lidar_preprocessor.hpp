@@ -44,7 +44,7 @@ class LidarPreprocessor {
   void undistort_and_sample(const PoseTrack& track, double t_end, LidarPointCounts& counts);
 
   /// Valid points of the last filter() (raw, L at their own time) [m].
-  const std::vector<Eigen::Vector3d>& valid_points_L() const { return points_L_; }
+  const std::vector<Eigen::Vector3d>& valid_points_L() const { return raw_L_; }
   /// The downsampled, undistorted points in L at the scan end [m] (what the map receives).
   const std::vector<Eigen::Vector3d>& points_L() const { return points_ds_L_; }
   /// The update subset in I [m].
@@ -57,7 +57,7 @@ class LidarPreprocessor {
   Pose T_I_L_;
   VoxelDownsampler downsampler_;
   std::vector<Eigen::Vector3d> raw_L_;         // valid points as measured
-  std::vector<Eigen::Vector3d> points_L_;      // valid points, then undistorted (L at scan end)
+  std::vector<Eigen::Vector3d> points_L_;      // valid points undistorted (L at scan end)
   std::vector<double> point_times_;            // their absolute times [s]
   std::vector<std::size_t> keep_;              // downsampling survivors
   std::vector<Eigen::Vector3d> points_ds_L_;   // downsampled (L at scan end)

@@ -73,8 +73,10 @@ class Odometry {
     Result result;
     {
       ScopedStageTimer total(result.timing.total_ms);
+      prepared_ = false;
       process_into(frame, result);
     }
+    if (prepared_) collect_counts(result);  // final matches and map insertions
     return result;
   }
 
@@ -202,8 +204,24 @@ class Odometry {
     for_each_channel([&](auto& c) {
       ChannelReport& report = result.channels[static_cast<std::size_t>(c.kKind)];
       c.prepare(ctx, report);
-      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
     });
+    prepared_ = true;
+    collect_counts(result);  // the no-update reasons read the point counts
+  }
+
+  // The LiDAR point counts of the channel that has them.
+  void collect_counts(Result& result) const {
+    std::apply(
+        [&result](const auto&... c) {
+          (
+              [&] {
+                if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) {
+                  result.counts = c.counts();
+                }
+              }(),
+              ...);
+        },
+        channels_);
   }
 
   void detect_and_decide(Result& result) {
@@ -257,7 +275,6 @@ class Odometry {
     for_each_channel([&](auto& c) {
       c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
       inconsistent = inconsistent || c.inconsistent();
-      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
     });
     if (result.update.updated && inconsistent) {
       filter_->reset(x_prior, P_prior);  // the χ² check failed: keep the prediction
@@ -316,9 +333,6 @@ class Odometry {
     const Matrix6 P_pose = pose_covariance();
     std::size_t inserted = 0;
     for_each_channel([&](auto& c) { inserted += c.insert(map_, filter_->state(), P_pose); });
-    for_each_channel([&](auto& c) {
-      if constexpr (has_lidar_counts<std::decay_t<decltype(c)>>::value) result.counts = c.counts();
-    });
     map_.update_local_map(filter_->state().template get<nav::p_G_I>());
     result.map_written = true;
     result.map_inserted = inserted;
@@ -415,6 +429,7 @@ class Odometry {
   std::tuple<Channels...> channels_;
   PoseTrack track_;
   bool map_built_ = false;
+  bool prepared_ = false;  // the channels prepared the current frame
   std::size_t frames_ = 0;
   double acc_scale_ = 1.0;
 };

@@ -36,7 +36,7 @@ struct Plane {
   double radius_m = 0.0;  ///< √λ2, the in-plane extent used by the match gate (m)
   int num_points = 0;     ///< points in the fit
   bool is_plane = false;  ///< planarity test passed; covariance is only computed if true
-  PlaneCovariance covariance = PlaneCovariance::Zero();   ///< Σ_{n,q}, order (n, q), sensor noise
+  PlaneCovariance covariance = PlaneCovariance::Zero();  ///< Σ_{n,q}, order (n, q), sensor noise
   /// nᵀ Σ_pose,Π n (m²): the scan-pose term along the normal, what the distance variance adds
   /// (read by the gate next to `covariance`; see pose_covariance).
   double pose_variance_m2 = 0.0;

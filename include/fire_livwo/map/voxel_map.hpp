@@ -124,8 +124,9 @@ class VoxelMap {
   /// Inserts a sensor-frame scan: each point p_S gets the covariance of `noise` (LidarNoiseModel
   /// or RadarNoiseModel, which also sets the source tag), is moved into G with `pose` and its
   /// covariance propagated (point_noise.hpp): the sensor part is stored with the point, the pose
-  /// part (pose.cov_pose) is carried once by the plane the point ends up in. Non-finite points and points closer than
-  /// min_range_m are dropped and counted. One batch, as insert(const MapPoint*, std::size_t).
+  /// part (pose.cov_pose) is carried once by the plane the point ends up in. Non-finite points and
+  /// points closer than min_range_m are dropped and counted. One batch, as insert(const MapPoint*,
+  /// std::size_t).
   template <typename NoiseModel>
   InsertResult insert_scan(const Eigen::Vector3d* points_S, std::size_t count,
                            const NoiseModel& noise, const ScanPose& pose) {

@@ -5,9 +5,10 @@
 /// PointToPlaneFactor. It has the measurement-model signature of IteratedEskf::update(), so the
 /// same object also serves a filter.
 ///
-/// The association is the library's one, associate_point_to_plane() (map/point_plane_association.hpp):
-/// gate covariance the point's noise rotated into the target frame plus, in the wide-search phase,
-/// a pose term that widens the gate while the estimate is still uncertain (annealed by the caller),
+/// The association is the library's one, associate_point_to_plane()
+/// (map/point_plane_association.hpp): gate covariance the point's noise rotated into the target
+/// frame plus, in the wide-search phase, a pose term that widens the gate while the estimate is
+/// still uncertain (annealed by the caller),
 ///   Σ_gate = R Σ_S Rᵀ + J P_gate Jᵀ,  J = [−R[ˢp]×, I]   (right perturbation, order (δθ, δp));
 /// residual weight σ² = J_nq Σ_nq J_nqᵀ + nᵀ (R Σ_S Rᵀ + Σ_pose,Π) n (no current pose term).
 
