@@ -46,6 +46,8 @@ struct RunOptions {
   double min_intensity = 0.0;
   bool plain_update = false;  // degeneracy-aware update off (the plain update, for comparison)
   bool map_error_independent = false;  // the map's pose term as independent per-point noise
+  bool map_error_offset_only = false;  // the common map error without its rotation
+  bool map_error_uncorrelated = false;  // the map's position error independent of the prior
 };
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
@@ -90,6 +92,8 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
   c.lidar.min_intensity = o.min_intensity;
   c.lidar.degeneracy.enabled = !o.plain_update;
   c.lidar.map_error_common = !o.map_error_independent;
+  c.lidar.map_error_rotation = !o.map_error_offset_only;
+  c.lidar.map_error_correlated = !o.map_error_uncorrelated;
   try {
     c.policy.mode = parse_fusion_mode(o.mode);
   } catch (const std::invalid_argument& e) {
@@ -204,6 +208,10 @@ void add_run(CLI::App& sub) {
                "degeneracy-aware update off: every direction receives the LiDAR information");
   sub.add_flag("--map-error-independent", o->map_error_independent,
                "the map's pose uncertainty as independent noise per point (not one common offset)");
+  sub.add_flag("--map-error-offset-only", o->map_error_offset_only,
+               "the map's common error without its rotation (an offset only)");
+  sub.add_flag("--map-error-uncorrelated", o->map_error_uncorrelated,
+               "the map's position error independent of the pose prior (Woodbury bound)");
   sub.callback([o] { run(*o); });
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/eval/interpolate.hpp>
 #include <fire_livwo/eval/metrics_json.hpp>
 
@@ -110,9 +111,17 @@ void RunRecorder::record(const LioFrameResult& r) {
       std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pp, Eigen::EigenvaluesOnly)
                         .eigenvalues()
                         .maxCoeff()));
+  {
+    // Right perturbation R̂ = R Exp(δθ): the error as a rotation of G is δφ = R̂ δθ.
+    const int a0 = NavState::offset<nav::R_G_I>();
+    const Eigen::Matrix3d P_att =
+        r.T_G_I.R * r.covariance.block<3, 3>(a0, a0) * r.T_G_I.R.transpose();
+    row.att_sigma = P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
   row.s = truth_.s_at(r.t);
   if (const auto g = interpolate_pose(truth_.poses, r.t)) {
     row.err = r.T_G_I.p - g->p_G_I;
+    row.att_err = so3::Log(Eigen::Matrix3d(r.T_G_I.R * g->q_G_I.toRotationMatrix().transpose()));
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(P_pp);
     if (ldlt.info() == Eigen::Success) row.nees = row.err.dot(ldlt.solve(row.err));
   }
@@ -195,7 +204,8 @@ void RunRecorder::evaluate() {
 void RunRecorder::write_frames_csv(const std::string& path) const {
   std::ofstream csv(path);
   csv << "t,s_m,status,reason,tracking,mode,err_x_m,err_y_m,err_z_m,err_m,sigma_x_m,sigma_y_m,"
-         "sigma_z_m,sigma_max_m,nees_p,o_g,s_p,s_r,d_g,dropped_dirs,weak_rx,weak_ry,weak_rz,"
+         "sigma_z_m,sigma_max_m,nees_p,att_err_x_mrad,att_err_y_mrad,att_err_z_mrad,"
+         "att_sigma_x_mrad,att_sigma_y_mrad,att_sigma_z_mrad,o_g,s_p,s_r,d_g,dropped_dirs,weak_rx,weak_ry,weak_rz,"
          "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,"
          "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
          "iterations,converged,map_written,propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,"
@@ -204,12 +214,15 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
   for (const FrameRow& r : rows_) {
     std::snprintf(
         line, sizeof(line),
-        "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.4g,%.4g,%.4g,%d,%d,"
+        "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.3f,%.3f,%.3f,%.3f,"
+        "%.3f,%.3f,%.4g,%.4g,%.4g,%d,%d,"
         "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
         "3f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,"
         "%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
-        r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees, r.o_g, r.s_p,
+        r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees,
+        1e3 * r.att_err.x(), 1e3 * r.att_err.y(), 1e3 * r.att_err.z(), 1e3 * r.att_sigma.x(),
+        1e3 * r.att_sigma.y(), 1e3 * r.att_sigma.z(), r.o_g, r.s_p,
         r.s_r, r.d_g, r.dropped, r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5),
         r.lambda(0), r.lambda(1), r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m,
         r.info_weak, r.valid, r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale,

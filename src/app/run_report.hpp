@@ -43,6 +43,9 @@ struct FrameRow {
   Eigen::Vector3d sigma = Eigen::Vector3d::Zero();         ///< per axis of G [m]
   double sigma_max = 0.0;                                  ///< worst axis [m]
   double nees = std::numeric_limits<double>::quiet_NaN();  ///< position NEES (3 DoF)
+  /// Attitude error Log(R̂ R_trueᵀ) as a rotation of G, and its 1σ per axis of G (rad).
+  Eigen::Vector3d att_err = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d att_sigma = Eigen::Vector3d::Zero();
   double o_g = std::numeric_limits<double>::quiet_NaN(), s_p = 0.0, s_r = 0.0;
   int d_g = 0, dropped = 0, iterations = 0, converged = 0, map_written = 0;
   Eigen::Matrix<double, 6, 1> weak = Eigen::Matrix<double, 6, 1>::Zero();

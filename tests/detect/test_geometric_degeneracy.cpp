@@ -33,6 +33,8 @@ TEST(GeometricDegeneracy, ScoresAreEigenvalueRatiosOfTheBlocks) {
 
   GeometricDegeneracyConfig cfg;
   cfg.epsilon = 1e-12;
+  cfg.s_p_threshold = 40.0;  // the paper's thresholds
+  cfg.s_r_threshold = 40.0;
   const GeometricDegeneracyDetector det(cfg);
   const GeometricDegeneracyResult r = det.evaluate(H);
   ASSERT_TRUE(r.finite);
@@ -203,7 +205,9 @@ TEST(GeometricDegeneracy, BadConfigurationNamesTheKey) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("epsilon = -1"), std::string::npos) << e.what();
   }
-  EXPECT_DOUBLE_EQ(GeometricDegeneracyConfig{}.s_p_threshold, 40.0);  // paper's value
+  // Calibrated on the simulated mine (docs/detect.md); the paper's 40 flags every tunnel frame.
+  EXPECT_DOUBLE_EQ(GeometricDegeneracyConfig{}.s_p_threshold, 130.0);
+  EXPECT_DOUBLE_EQ(GeometricDegeneracyConfig{}.s_r_threshold, 130.0);
 }
 
 }  // namespace

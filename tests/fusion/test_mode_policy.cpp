@@ -12,6 +12,7 @@ namespace {
 TEST(ModePolicy, FixedModesIgnoreTheDetectors) {
   ModePolicy lio{ModePolicyConfig{}};
   ObservabilityReadings r;
+  r.o_g_threshold = 40.0;
   r.o_g = 1e6;
   r.o_v = 0.0;
   for (int i = 0; i < 20; ++i) {
@@ -31,6 +32,7 @@ TEST(ModePolicy, AdaptiveFollowsThePaper) {
   c.leave_frames = 1;
   ModePolicy p(c);
   ObservabilityReadings r;
+  r.o_g_threshold = 40.0;
   r.o_v = 0.9;
   r.o_g = 5.0;
   EXPECT_EQ(p.decide(r).mode, FusionMode::kLiv);
@@ -55,6 +57,7 @@ TEST(ModePolicy, NoChatteringAtANoisyBoundary) {
   int switches = 0;
   for (int i = 0; i < 1000; ++i) {
     ObservabilityReadings r;
+    r.o_g_threshold = 40.0;
     r.o_v = 0.9;
     r.o_g = 40.0 + noise(rng);
     switches += p.decide(r).switched ? 1 : 0;
@@ -69,6 +72,7 @@ TEST(ModePolicy, NoChatteringAtANoisyBoundary) {
   int raw = 0;
   for (int i = 0; i < 1000; ++i) {
     ObservabilityReadings r;
+    r.o_g_threshold = 40.0;
     r.o_v = 0.9;
     r.o_g = 40.0 + noise(rng2);
     raw += q.decide(r).switched ? 1 : 0;
@@ -82,6 +86,7 @@ TEST(ModePolicy, MissingReadingsHoldTheFlags) {
   c.enter_frames = 1;
   ModePolicy p(c);
   ObservabilityReadings r;
+  r.o_g_threshold = 40.0;
   r.o_g = 100.0;
   EXPECT_TRUE(p.decide(r).geometric_degenerate);
   for (int i = 0; i < 50; ++i) EXPECT_TRUE(p.decide(ObservabilityReadings{}).geometric_degenerate);

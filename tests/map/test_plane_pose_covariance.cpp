@@ -155,5 +155,61 @@ TEST(PlanePoseCovariance, PlaneCarriesTheMeanPoseTermAndFitsSensorNoiseOnly) {
   EXPECT_TRUE(with_loose.export_planes()[0].plane.normal.isApprox(pw[0].plane.normal, 1e-12));
 }
 
+TEST(PlanePoseCovariance, PlaneCarriesTheRigidErrorOfItsScan) {
+  // A plane built from one scan moves with that scan's pose error e = (δθ, δp): the map is turned
+  // by δφ = R δθ (a rotation of G) and its points by δq_i = −R[p_I,i]× δθ + δp. Monte Carlo over e
+  // (the mapped points computed exactly, not linearised): the sample covariance of (δφ, mean δq_i)
+  // matches the plane's pose_rotation_covariance, pose_rotation_position_covariance and
+  // pose_covariance (whose mean over points equals the centroid's up to the spread term).
+  const LidarNoiseModel lidar;
+  std::vector<Eigen::Vector3d> scan;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.05, 0.45);
+  for (int i = 0; i < 30; ++i) scan.emplace_back(u(rng), 6.0 + 0.001 * u(rng), u(rng));
+  ScanPose pose;
+  pose.R_G_I = so3::Exp(Eigen::Vector3d(0.1, -0.2, 0.7));
+  pose.p_G_I = Eigen::Vector3d(3.0, -1.0, 0.5);
+  Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Random();  // correlated, SPD
+  pose.cov_pose = 1e-6 * (B * B.transpose() + Eigen::Matrix<double, 6, 6>::Identity());
+  VoxelMap map;
+  map.insert_scan(scan, lidar, pose);
+  const auto planes = map.export_planes();
+  ASSERT_EQ(planes.size(), 1u);
+  const Plane& pl = planes[0].plane;
+
+  const Eigen::Matrix<double, 6, 6> L = pose.cov_pose.llt().matrixL();
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int draws = 20000;
+  Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < draws; ++k) {
+    Eigen::Matrix<double, 6, 1> z;
+    for (int i = 0; i < 6; ++i) z(i) = g(rng);
+    const Eigen::Matrix<double, 6, 1> e = L * z;
+    const Eigen::Matrix3d R_true = pose.R_G_I * so3::Exp(Eigen::Vector3d(e.head<3>()));
+    Eigen::Matrix<double, 6, 1> x;
+    x.head<3>() = so3::Log(Eigen::Matrix3d(R_true * pose.R_G_I.transpose()));
+    x.tail<3>().setZero();
+    for (const auto& p_I : scan) {
+      x.tail<3>() += (R_true * p_I + pose.p_G_I + e.tail<3>()) - (pose.R_G_I * p_I + pose.p_G_I);
+    }
+    x.tail<3>() /= static_cast<double>(scan.size());
+    S += x * x.transpose();
+  }
+  S /= draws;
+  const double scale = S.diagonal().cwiseSqrt().maxCoeff();
+  // 20 000 draws: sample covariances within ≈ 2 % of the largest σ² (tolerance 5 %).
+  const double tol = 0.05 * scale * scale;
+  EXPECT_LT((pl.pose_rotation_covariance - S.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
+      << pl.pose_rotation_covariance << "\nvs\n" << S.topLeftCorner<3, 3>();
+  EXPECT_LT(
+      (pl.pose_rotation_position_covariance - S.topRightCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
+      << pl.pose_rotation_position_covariance << "\nvs\n" << S.topRightCorner<3, 3>();
+  EXPECT_LT((pl.pose_covariance - S.bottomRightCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
+      << pl.pose_covariance << "\nvs\n" << S.bottomRightCorner<3, 3>();
+  // Exactly: Σ_φφ = R Σ_θθ Rᵀ.
+  EXPECT_TRUE(pl.pose_rotation_covariance.isApprox(
+      pose.R_G_I * pose.cov_pose.topLeftCorner<3, 3>() * pose.R_G_I.transpose(), 1e-9));
+}
+
 }  // namespace
 }  // namespace fire_livwo

@@ -40,10 +40,14 @@ namespace fire_livwo {
 
 /// Thresholds of the geometric degeneracy detector.
 struct GeometricDegeneracyConfig {
-  /// s_p^th: translation score threshold (paper: 40; dimensionless eigenvalue ratio).
-  double s_p_threshold = 40.0;
-  /// s_r^th: rotation score threshold (paper: 40).
-  double s_r_threshold = 40.0;
+  /// s_p^th: translation score threshold (dimensionless eigenvalue ratio). The paper's 40 is for
+  /// its data; in tunnels seen by a 70° Livox-class LiDAR s_p is 13–120 where the geometry holds
+  /// the pose and 200–10⁴ along a smooth corridor, and s_r is 50–120 everywhere (roll is held by
+  /// the 4–5 m section, pitch and yaw by the tunnel's length): 130 separates them (docs/detect.md).
+  double s_p_threshold = 130.0;
+  /// s_r^th: rotation score threshold (130, see s_p_threshold; paper: 40). Equal thresholds make
+  /// eq. (23) the same as "s_p ≥ s_p^th or s_r ≥ s_r^th".
+  double s_r_threshold = 130.0;
   /// ε of eq. (21), in the unit of the block eigenvalues (see the file comment).
   double epsilon = 1e-9;
 

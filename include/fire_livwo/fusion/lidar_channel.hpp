@@ -72,6 +72,8 @@ class LidarChannel {
     if (!report.has_data || ctx.map == nullptr) return false;
     map_ = ctx.map;
     P_gate_ = ctx.P_pose;
+    R_prior_ = ctx.x->template get<nav::R_G_I>();
+    t_prior_ = ctx.x->template get<nav::p_G_I>();
     options_.variance_floor_m2 = config_.residual_variance_floor_m2;
     options_.max_search_m = ctx.widen_search ? config_.lost_search_max_m : 0.0;
     options_.include_plane_pose_term = !config_.map_error_common;
@@ -82,7 +84,8 @@ class LidarChannel {
     Matrix6 tilt_info =
         Matrix6::Zero();  // E[ΔJᵀΔJ] of the normals' noise (degeneracy_projection.hpp)
     double sum_r2 = 0.0, sum_w = 0.0;
-    Mat3d map_cov = Mat3d::Zero();
+    const Vec3d& t = ctx.x->template get<nav::p_G_I>();
+    Matrix6 map_cov = Matrix6::Zero();  // Σ w · (the plane's rigid error moved to the body), G
     for (const Association& a : assoc_) {
       Vector6 J;
       J.template head<3>() = a.J_theta_unit;
@@ -91,7 +94,7 @@ class LidarChannel {
       prior_info_.noalias() += w * J * J.transpose();
       sum_r2 += a.p_I.squaredNorm();
       sum_w += w;
-      map_cov.noalias() += w * a.cov_map;
+      if (config_.map_error_common) map_cov.noalias() += w * map_error_at(a, t);
       if (config_.degeneracy.debias_normal_noise) {
         Eigen::Matrix<double, 3, 6> A;
         A.template leftCols<3>() = -R * so3::hat(a.p_I);
@@ -104,12 +107,17 @@ class LidarChannel {
     projection_ = DegeneracyProjection::from_information(prior_info_ - tilt_info,
                                                          config_.degeneracy, range_m);
     hold_degenerate_direction();
-    // The map's positional uncertainty where this scan matched (information-weighted mean of the
-    // planes' scan-pose terms), treated as one offset common to every match.
+    // The map's uncertainty where this scan matched (information-weighted mean of the planes'
+    // scan-pose terms at the body), treated as one rigid error common to every match, in the
+    // filter's pose error coordinates: δθ_m = Rᵀ δφ (right perturbation), δp_m.
     map_pose_cov_.setZero();
     if (config_.map_error_common && sum_w > 0.0) {
-      map_pose_cov_.template bottomRightCorner<3, 3>() = map_cov / sum_w;
+      Eigen::Matrix<double, 6, 6> T = Eigen::Matrix<double, 6, 6>::Identity();
+      T.template topLeftCorner<3, 3>() = R.transpose();
+      map_pose_cov_ = T * (map_cov / sum_w) * T.transpose();
+      map_pose_cov_ = 0.5 * (map_pose_cov_ + map_pose_cov_.transpose()).eval();
     }
+    prepare_map_relative();
     report.matched_first = static_cast<int>(assoc_.size());
     suppressed_ = report.matched_first < config_.min_matched_points ||
                   report.match_ratio() < config_.min_match_ratio;
@@ -158,17 +166,17 @@ class LidarChannel {
     final_matched_ = rows;
     H *= k;
     g *= k;
-    if (config_.map_error_common) {
-      // All rows share the map's offset error e ~ N(0, P_m): marginalising it replaces R by
-      // R + J P_m Jᵀ, i.e. (Woodbury) H ← (I + H P_m)⁻¹ H, g ← (I + H P_m)⁻¹ g — the scan can pin
-      // the pose to the map, never below the map's own uncertainty.
-      const Eigen::PartialPivLU<Matrix6> lu(Matrix6::Identity() + H * map_pose_cov_);
-      H = lu.solve(H);
-      H = 0.5 * (H + H.transpose());
-      g = lu.solve(g);
+    Matrix6 Hp = projection_.project_information(H);
+    Vector6 gp = projection_.project_gradient(g);
+    if (config_.map_error_common && map_relative_) {
+      Matrix6 P_att = Matrix6::Zero();
+      P_att.template topLeftCorner<3, 3>() = map_pose_cov_.template topLeftCorner<3, 3>();
+      marginalise_independent(P_att, Hp, gp);
+      map_relative_position(R, t, Hp, gp);
+    } else if (config_.map_error_common) {
+      marginalise_independent(map_pose_cov_, Hp, gp);
     }
-    acc.template add_information<PoseComponents>(
-        projection_.project_information(H), projection_.project_gradient(g), k * cost, rows, rows);
+    acc.template add_information<PoseComponents>(Hp, gp, k * cost, rows, rows);
   }
 
   /// After the update: the report's final counts.
@@ -215,7 +223,9 @@ class LidarChannel {
     Vec3d q;             // plane centre in G
     Vec3d J_theta_unit;  // ᴵp × Rᵀn at the association state (for the prior information)
     Mat3d cov_n;         // covariance of the plane normal
-    Mat3d cov_map;       // the plane's scan-pose term (G)
+    Mat3d cov_map;       // the plane's scan-pose term Σ_qq at its centre (G, m²)
+    Mat3d cov_rot;       // its attitude part Σ_φφ (G, rad²)
+    Mat3d cov_rot_pos;   // Cov(δφ, δq) (G, rad·m)
     double inv_sigma;    // 1 / σ of the distance
   };
 
@@ -243,6 +253,88 @@ class LidarChannel {
     }
   }
 
+  // All rows share an error e ~ N(0, P_e) independent of the pose prior: marginalising it
+  // replaces R by R + J P_e Jᵀ, i.e. (Woodbury) H ← (I + H P_e)⁻¹ H, g ← (I + H P_e)⁻¹ g — the scan
+  // pins the pose to the map, never below P_e.
+  static void marginalise_independent(const Matrix6& P_e, Matrix6& H, Vector6& g) {
+    const Eigen::PartialPivLU<Matrix6> lu(Matrix6::Identity() + H * P_e);
+    H = lu.solve(H);
+    H = 0.5 * (H + H.transpose()).eval();
+    g = lu.solve(g);
+  }
+
+  // The map's POSITION error is inherited (map_error_correlated): this filter built the map from
+  // earlier poses, whose position error the current one still carries — nothing in LIO observes
+  // absolute position. The position error is e = e_m + δ, e_m ~ N(0, P_m,pp) the map's, δ what
+  // accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
+  // A = (P_δ⁻¹ + Λ)⁻¹ and the pose's P_t = P_m + A, so the position σ never falls below the map's
+  // and grows like an odometry's. In the filter's information form that is a pose-block
+  // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step −P_t g_eff
+  // is δ's, −A g); across iterations g_eff(x) = g_eff(x̂) + Λ_eff d with d = x ⊟ x̂, g(x̂) = g(x) − Λ d.
+  // The attitude part of the map error stays independent (marginalise_independent): gravity
+  // does observe roll and pitch, so the attitude may become more certain than the map it was
+  // matched to, and an inherited model would then leave the attitude block of P_δ at zero and
+  // nothing to correct the attitude (it diverged on the clip).
+  void prepare_map_relative() {
+    map_relative_ = false;
+    if (!config_.map_error_common || !config_.map_error_correlated) return;
+    const Eigen::LDLT<Matrix6> ldlt(P_gate_);
+    if (ldlt.info() != Eigen::Success || !(P_gate_.diagonal().minCoeff() > 0.0)) return;
+    P_prior_inv_ = ldlt.solve(Matrix6::Identity());
+    P_inherited_.setZero();
+    P_inherited_.template bottomRightCorner<3, 3>() =
+        map_pose_cov_.template bottomRightCorner<3, 3>();
+    // P_δ = P − P_m,pp clamped to PSD: P_m is a mean over planes built at different times.
+    const Eigen::SelfAdjointEigenSolver<Matrix6> es(P_gate_ - P_inherited_);
+    if (es.info() != Eigen::Success) return;
+    P_delta_ = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
+               es.eigenvectors().transpose();
+    map_relative_ = P_prior_inv_.allFinite() && P_delta_.allFinite();
+  }
+
+  void map_relative_position(const Mat3d& R, const Vec3d& t, Matrix6& H, Vector6& g) const {
+    Vector6 d;
+    d.template head<3>() = so3::Log(Mat3d(R_prior_.transpose() * R));
+    d.template tail<3>() = t - t_prior_;
+    const Vector6 g0 = g - H * d;  // the gradient at the prior (linear model)
+    Matrix6 A = (Matrix6::Identity() + P_delta_ * H).partialPivLu().solve(P_delta_);
+    A = 0.5 * (A + A.transpose()).eval();
+    const Matrix6 P_t = P_inherited_ + A;
+    const Eigen::LDLT<Matrix6> lt(P_t);
+    if (lt.info() != Eigen::Success) {
+      H.setZero();
+      g.setZero();
+      return;
+    }
+    const Matrix6 P_t_inv = lt.solve(Matrix6::Identity());
+    const Eigen::SelfAdjointEigenSolver<Matrix6> es(0.5 * (P_t_inv + P_t_inv.transpose()) -
+                                                    P_prior_inv_);
+    H = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
+        es.eigenvectors().transpose();
+    g = P_t_inv * (A * g0) + H * d;
+  }
+
+  // The rigid error (δφ, δq) of the plane of `a` (δq at its centre c) as seen from the body at t:
+  // the map point x moves by δφ × (x − c) + δq, i.e. by δφ × (x − t) + δt with
+  // δt = δq + [c − t]× δφ. Returns Cov(δφ, δt) (G; rotation first). Without map_error_rotation
+  // only the offset block Σ_qq.
+  Matrix6 map_error_at(const Association& a, const Vec3d& t) const {
+    Matrix6 C = Matrix6::Zero();
+    if (!config_.map_error_rotation) {
+      C.template bottomRightCorner<3, 3>() = a.cov_map;
+      return C;
+    }
+    const Mat3d S = so3::hat(a.q - t);
+    const Mat3d B = a.cov_rot_pos + a.cov_rot * S.transpose();  // Cov(δφ, δt)
+    const Mat3d SB = S * a.cov_rot_pos;
+    C.template topLeftCorner<3, 3>() = a.cov_rot;
+    C.template topRightCorner<3, 3>() = B;
+    C.template bottomLeftCorner<3, 3>() = B.transpose();
+    C.template bottomRightCorner<3, 3>() =
+        a.cov_map + SB + SB.transpose() + S * a.cov_rot * S.transpose();
+    return C;
+  }
+
   static const LidarChannelConfig& validated(const LidarChannelConfig& c) {
     c.validate();
     return c;
@@ -262,7 +354,10 @@ class LidarChannel {
       assoc_.push_back(Association{p_I[i], out.normal_G, out.center_G,
                                    p_I[i].cross(R.transpose() * out.normal_G),
                                    out.match.plane_covariance.template topLeftCorner<3, 3>(),
-                                   out.match.plane_pose_covariance, 1.0 / out.sigma_m});
+                                   out.match.plane_pose_covariance,
+                                   out.match.plane_pose_rotation_covariance,
+                                   out.match.plane_pose_rotation_position_covariance,
+                                   1.0 / out.sigma_m});
     }
   }
 
@@ -271,7 +366,13 @@ class LidarChannel {
   LidarPreprocessor pre_;
   LidarPointCounts counts_;
   const VoxelMap* map_ = nullptr;
-  Matrix6 P_gate_ = Matrix6::Zero();
+  Matrix6 P_gate_ = Matrix6::Zero();  // the prior pose covariance of the frame
+  Mat3d R_prior_ = Mat3d::Identity();  // the prior pose
+  Vec3d t_prior_ = Vec3d::Zero();
+  Matrix6 P_prior_inv_ = Matrix6::Zero();  // map-relative position (map_error_correlated)
+  Matrix6 P_inherited_ = Matrix6::Zero();
+  Matrix6 P_delta_ = Matrix6::Zero();
+  bool map_relative_ = false;
   PointPlaneAssociationOptions options_;
   std::vector<Association> assoc_;
   Matrix6 prior_info_ = Matrix6::Zero();

@@ -58,6 +58,16 @@ struct LidarChannelConfig {
   /// pose term as independent noise (VoxelMapConfig::carry_pose_covariance decides whether the
   /// map keeps it at all).
   bool map_error_common = true;
+  /// With map_error_common: the common error includes the map's ROTATION (the planes' attitude
+  /// term, Plane::pose_rotation_covariance), so a scan cannot pin the attitude below the
+  /// map's own attitude uncertainty either. false: the common error is an offset only.
+  bool map_error_rotation = true;
+  /// With map_error_common: the map's POSITION error is part of the current pose error (this
+  /// filter built the map), so a scan measures only what accumulated since and the position σ
+  /// never falls below the map's (LidarChannel::map_relative_position). false: independent of
+  /// the pose prior, bounded by Woodbury (right for a map made by someone else; for a self-built
+  /// map it counts the same error twice and σ shrinks frame after frame).
+  bool map_error_correlated = true;
   RobustConfig robust;               ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;  ///< per-direction update
 

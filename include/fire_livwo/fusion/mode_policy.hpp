@@ -73,6 +73,9 @@ struct ChannelWeights {
 struct ObservabilityReadings {
   double o_v = std::numeric_limits<double>::quiet_NaN();  ///< visual observability O_V (eq. 17)
   double o_g = std::numeric_limits<double>::quiet_NaN();  ///< geometric score O_G (eq. 23)
+  /// The threshold O_G is compared with, max(s_p^th, s_r^th) of the detector that produced it
+  /// (GeometricDegeneracyConfig: one place for the thresholds).
+  double o_g_threshold = std::numeric_limits<double>::quiet_NaN();
   int dropped_directions = 0;  ///< directions the geometric channels could not constrain
 };
 
@@ -80,7 +83,6 @@ struct ObservabilityReadings {
 struct ModePolicyConfig {
   FusionMode mode = FusionMode::kLio;  ///< fixed mode, or kAdaptive
   double o_v_threshold = 0.4;          ///< D_V = 1 when O_V < this (paper: 0.4)
-  double o_g_threshold = 40.0;         ///< D_G = 1 when O_G ≥ this (paper: 40, eq. 23)
   /// Hysteresis: a flag set at the threshold clears only past threshold·(1 ∓ this) (fraction).
   double hysteresis = 0.2;
   int enter_frames = 3;   ///< consecutive frames beyond the threshold to set a flag
@@ -92,8 +94,6 @@ struct ModePolicyConfig {
     constexpr const char* kOwner = "ModePolicyConfig";
     detail::require(std::isfinite(o_v_threshold) && o_v_threshold > 0.0 && o_v_threshold < 1.0,
                     kOwner, "o_v_threshold", o_v_threshold, "must be in (0, 1)");
-    detail::require(std::isfinite(o_g_threshold) && o_g_threshold >= 1.0, kOwner, "o_g_threshold",
-                    o_g_threshold, "must be finite and >= 1");
     detail::require(std::isfinite(hysteresis) && hysteresis >= 0.0 && hysteresis < 1.0, kOwner,
                     "hysteresis", hysteresis, "must be in [0, 1)");
     detail::require(enter_frames >= 1, kOwner, "enter_frames", enter_frames, "must be >= 1");
@@ -180,9 +180,9 @@ class ModePolicy {
 
   /// One frame: updates the flags from the readings and returns the mode and weights.
   ModeDecision decide(const ObservabilityReadings& r) {
-    const double th_v = config_.o_v_threshold, th_g = config_.o_g_threshold;
+    const double th_v = config_.o_v_threshold, th_g = r.o_g_threshold;
     const double h = config_.hysteresis;
-    // NaN (no input) neither sets nor clears a flag.
+    // NaN (no input, or no threshold) neither sets nor clears a flag.
     d_v_.update(r.o_v<th_v, r.o_v> th_v * (1.0 + h), config_.enter_frames, config_.leave_frames);
     d_g_.update(r.o_g >= th_g, r.o_g < th_g * (1.0 - h), config_.enter_frames,
                 config_.leave_frames);

@@ -241,6 +241,7 @@ class Odometry {
       result.geometric = detector_.evaluate(H);
       result.geometric_evaluated = true;
       readings.o_g = result.geometric.observability;
+      readings.o_g_threshold = result.geometric.threshold;
     }
     result.decision = policy_.decide(readings);
     for_each_channel([&](auto& c) {

@@ -23,6 +23,13 @@ struct MapPoint {
   /// Scan-pose part of the covariance in G (m²): J Σ_pose Jᵀ, J = [−R_G_I[p_I]×, I] (zero when
   /// the pose is exact or unknown).
   Eigen::Matrix3d cov_pose_G = Eigen::Matrix3d::Zero();
+  /// Rotation part of the scan-pose error, Σ_φφ = R_G_I Σ_θθ R_G_Iᵀ (rad²), with δφ = R_G_I δθ
+  /// the scan's attitude error as a rotation of the world: what a map built from this scan is
+  /// tilted or turned by (zero when the pose is exact or unknown).
+  Eigen::Matrix3d cov_rot_G = Eigen::Matrix3d::Zero();
+  /// Cross term Cov(δφ, δp_G) of that attitude error with this point's pose-induced position error
+  /// (rad·m): with cov_rot_G and cov_pose_G the 6×6 covariance of the map's rigid error here.
+  Eigen::Matrix3d cov_rot_pos_G = Eigen::Matrix3d::Zero();
   PointSource source = PointSource::kLidar;  ///< sensor that measured it
 
   /// Total covariance (m²): sensor noise plus pose term, e.g. for a query gate.

@@ -47,6 +47,11 @@ struct Plane {
   /// plane's points of J Σ_pose Jᵀ (point_noise.hpp). Counted once, not divided by the point
   /// count: the points of one scan share their pose error. Set by the map; zero from fit_plane().
   Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
+  /// Rotation part of the scan-pose term (rad², frame G): the mean of the points' Σ_φφ
+  /// (MapPoint::cov_rot_G) — how far the plane may be tilted or turned with its scans' attitude.
+  Eigen::Matrix3d pose_rotation_covariance = Eigen::Matrix3d::Zero();
+  /// Cross term Cov(δφ, δq) of that rotation with pose_covariance's offset (rad·m, frame G).
+  Eigen::Matrix3d pose_rotation_position_covariance = Eigen::Matrix3d::Zero();
 };
 
 /// Planarity test of a fit: the points are not (near) collinear, λ1 > `kMinMidToMinRatio`·λ0.

@@ -31,6 +31,10 @@ struct PlaneMatch {
   /// The plane's scan-pose term Σ_pose,Π (3×3, m², frame G; Plane::pose_covariance): the
   /// positional uncertainty of the map there, common to every point matched with the plane.
   Eigen::Matrix3d plane_pose_covariance = Eigen::Matrix3d::Zero();
+  /// Rotation part Σ_φφ of the plane's scan-pose term (rad², Plane::pose_rotation_covariance).
+  Eigen::Matrix3d plane_pose_rotation_covariance = Eigen::Matrix3d::Zero();
+  /// Cov(δφ, δq) of the plane's scan-pose term (rad·m, Plane::pose_rotation_position_covariance).
+  Eigen::Matrix3d plane_pose_rotation_position_covariance = Eigen::Matrix3d::Zero();
   double distance_m = 0.0;  ///< signed distance d = nᵀ(p − q) (m)
   double sigma_sq_m2 = 0.0;  ///< σ² = J Σ_{n,q} Jᵀ + nᵀ(Σ_p + Σ_pose,Π)n of d (m²), gate Σ_p
   double likelihood = 0.0;     ///< exp(−d²/2σ²)/σ, the score used to pick the best plane
@@ -83,6 +87,8 @@ inline bool match_plane(const Plane& plane, const Eigen::Vector3d& p_G,
   match.plane_covariance = plane.covariance;
   match.plane_pose_variance_m2 = plane.pose_variance_m2;
   match.plane_pose_covariance = plane.pose_covariance;
+  match.plane_pose_rotation_covariance = plane.pose_rotation_covariance;
+  match.plane_pose_rotation_position_covariance = plane.pose_rotation_position_covariance;
   match.distance_m = d;
   match.sigma_sq_m2 = sigma_sq;
   match.likelihood = match_likelihood(d, sigma_sq);

@@ -8,7 +8,10 @@
 /// (right perturbation R_G_I ⊞ δθ = R_G_I·Exp(δθ), docs/conventions.md):
 ///   Σ_G = R_G_S Σ_S R_G_Sᵀ + J Σ_pose Jᵀ,  J = [−R_G_I [p_I]×,  I₃]   (pose error order (δθ, δp)).
 /// to_world() keeps the two terms apart (MapPoint::cov_G, MapPoint::cov_pose_G): the first is
-/// independent between points, the second common to every point of the scan.
+/// independent between points, the second common to every point of the scan. The scan's attitude
+/// error also tilts or turns whatever is built from it: MapPoint::cov_rot_G (Σ_φφ of δφ = R_G_I δθ)
+/// and MapPoint::cov_rot_pos_G (Cov(δφ, J δx)) carry it, so that a later scan matched against the
+/// map knows the map's rotation error as well as its offset (fusion/lidar_channel.hpp).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -111,7 +114,14 @@ class ScanToWorld {
       : pose_(&pose),
         R_G_S_(pose.R_G_I * pose.R_I_S),
         p_G_S_(pose.R_G_I * pose.p_I_S + pose.p_G_I),
-        has_pose_cov_(!pose.cov_pose.isZero(0.0)) {}
+        has_pose_cov_(!pose.cov_pose.isZero(0.0)) {
+    if (has_pose_cov_) {
+      // δφ = R δθ: K = Cov(δφ, (δθ, δp)) = R [Σ_θθ Σ_θp]; Σ_φφ = K_θ Rᵀ.
+      K_ = pose.R_G_I * pose.cov_pose.topRows<3>();
+      cov_rot_G_ = K_.leftCols<3>() * pose.R_G_I.transpose();
+      cov_rot_G_ = 0.5 * (cov_rot_G_ + cov_rot_G_.transpose()).eval();
+    }
+  }
 
   /// The world point of `p_S` with covariance `cov_S` (see to_world()).
   MapPoint operator()(const Eigen::Vector3d& p_S, const Eigen::Matrix3d& cov_S,
@@ -126,6 +136,8 @@ class ScanToWorld {
       J.leftCols<3>() = -pose_->R_G_I * so3::hat(p_I);
       J.rightCols<3>().setIdentity();
       m.cov_pose_G.noalias() = J * pose_->cov_pose * J.transpose();
+      m.cov_rot_G = cov_rot_G_;
+      m.cov_rot_pos_G.noalias() = K_ * J.transpose();  // Cov(δφ, J (δθ, δp))
     }
     return m;
   }
@@ -135,6 +147,8 @@ class ScanToWorld {
   Eigen::Matrix3d R_G_S_;
   Eigen::Vector3d p_G_S_;
   bool has_pose_cov_;
+  Eigen::Matrix<double, 3, 6> K_ = Eigen::Matrix<double, 3, 6>::Zero();
+  Eigen::Matrix3d cov_rot_G_ = Eigen::Matrix3d::Zero();
 };
 }  // namespace detail
 

@@ -356,6 +356,8 @@ class VoxelMap {
     match.plane_covariance = best.plane->covariance;
     match.plane_pose_variance_m2 = best.plane->pose_variance_m2;
     match.plane_pose_covariance = best.plane->pose_covariance;
+    match.plane_pose_rotation_covariance = best.plane->pose_rotation_covariance;
+    match.plane_pose_rotation_position_covariance = best.plane->pose_rotation_position_covariance;
     match.distance_m = best.distance_m;
     match.sigma_sq_m2 = best.sigma_sq_m2;
     match.likelihood = best.likelihood;
@@ -412,7 +414,8 @@ class VoxelMap {
   /// settle(). Frozen or full leaves refuse it (skipped_frozen).
   InsertResult place(const MapPoint& point) {
     InsertResult r;
-    if (!point.p_G.allFinite() || !point.cov_G.allFinite() || !point.cov_pose_G.allFinite()) {
+    if (!point.p_G.allFinite() || !point.cov_G.allFinite() || !point.cov_pose_G.allFinite() ||
+        !point.cov_rot_G.allFinite() || !point.cov_rot_pos_G.allFinite()) {
       ++r.dropped_non_finite;
       return r;
     }
@@ -440,7 +443,11 @@ class VoxelMap {
     }
     n.points.push_back(
         detail::StoredPoint{point.p_G, detail::CompactCovariance::from(point.cov_G), point.source});
-    if (config_.carry_pose_covariance) n.pose_cov_sum += point.cov_pose_G;
+    if (config_.carry_pose_covariance) {
+      n.pose_cov_sum += point.cov_pose_G;
+      n.rot_cov_sum += point.cov_rot_G;
+      n.rot_pos_cov_sum += point.cov_rot_pos_G;
+    }
     ++n.new_points;
     if (!n.queued) {
       n.queued = true;
@@ -487,7 +494,10 @@ class VoxelMap {
     n.plane = fit_plane(n.points.data(), n.points.size(), config_.planarity());
     if (n.plane.is_plane && !n.points.empty()) {
       // The mean pose term, not divided by N: the points share their scans' pose errors.
-      n.plane.pose_covariance = n.pose_cov_sum / static_cast<double>(n.points.size());
+      const double inv_n = 1.0 / static_cast<double>(n.points.size());
+      n.plane.pose_covariance = n.pose_cov_sum * inv_n;
+      n.plane.pose_rotation_covariance = n.rot_cov_sum * inv_n;
+      n.plane.pose_rotation_position_covariance = n.rot_pos_cov_sum * inv_n;
       n.plane.pose_variance_m2 = n.plane.normal.dot(n.plane.pose_covariance * n.plane.normal);
     }
     n.fitted = true;
@@ -505,14 +515,19 @@ class VoxelMap {
     node(idx).plane.is_plane = false;
     // The per-point pose terms are not stored: each child inherits the parent's mean pose term
     // for the points it receives (the pose term varies little across one voxel).
-    const Eigen::Matrix3d pose_mean =
-        pts.empty() ? Eigen::Matrix3d::Zero()
-                    : Eigen::Matrix3d(node(idx).pose_cov_sum / static_cast<double>(pts.size()));
+    const double inv_n = pts.empty() ? 0.0 : 1.0 / static_cast<double>(pts.size());
+    const Eigen::Matrix3d pose_mean = node(idx).pose_cov_sum * inv_n;
+    const Eigen::Matrix3d rot_mean = node(idx).rot_cov_sum * inv_n;
+    const Eigen::Matrix3d rot_pos_mean = node(idx).rot_pos_cov_sum * inv_n;
     node(idx).pose_cov_sum.setZero();
+    node(idx).rot_cov_sum.setZero();
+    node(idx).rot_pos_cov_sum.setZero();
     for (const auto& p : pts) {
       const detail::NodeIndex c = child_of(idx, node(idx).octant_of(p.p_G));
       node(c).points.push_back(p);
       node(c).pose_cov_sum += pose_mean;
+      node(c).rot_cov_sum += rot_mean;
+      node(c).rot_pos_cov_sum += rot_pos_mean;
       ++node(c).new_points;
     }
     for (std::size_t o = 0; o < 8; ++o) {

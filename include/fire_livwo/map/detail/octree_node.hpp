@@ -49,6 +49,10 @@ struct OctreeNode {
   /// Plane::pose_covariance. One sum per node instead of a second covariance per point; last,
   /// away from what a query reads.
   Eigen::Matrix3d pose_cov_sum = Eigen::Matrix3d::Zero();
+  /// Σ over the leaf's points of MapPoint::cov_rot_G and MapPoint::cov_rot_pos_G: their means
+  /// become Plane::pose_rotation_covariance and Plane::pose_rotation_position_covariance.
+  Eigen::Matrix3d rot_cov_sum = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d rot_pos_cov_sum = Eigen::Matrix3d::Zero();
 
   /// Octant (0..7) of `p` relative to the node centre: bit 2 = x, bit 1 = y, bit 0 = z above.
   int octant_of(const Eigen::Vector3d& p) const {
