@@ -6,7 +6,7 @@ if(NOT FIRE_LIVWO_HAVE_YAML_CPP)
   return()
 endif()
 
-set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp)
+set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp radar_config_io.cpp)
 set(FIRE_LIVWO_IO_BAG OFF)
 if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   # The message packages are header-only; their catkin configs need genmsg, so look for the
@@ -25,13 +25,14 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   endif()
 endif()
 if(FIRE_LIVWO_IO_BAG)
-  list(APPEND FIRE_LIVWO_IO_SOURCES bag_structure.cpp bag_codec.cpp bag_reader.cpp bag_writer.cpp)
+  list(APPEND FIRE_LIVWO_IO_SOURCES bag_structure.cpp bag_codec.cpp bag_reader.cpp bag_writer.cpp
+       radar_bag_reader.cpp)
 else()
   message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage and the sensor_msgs, nav_msgs, std_msgs headers)")
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io_unavailable.cpp)
 endif()
 
-fire_livwo_add_module(io SOURCES ${FIRE_LIVWO_IO_SOURCES} DEPENDS fire_livwo::sensors
+fire_livwo_add_module(io SOURCES ${FIRE_LIVWO_IO_SOURCES} DEPENDS fire_livwo::sensors fire_livwo::radar
                       PACKAGES "yaml-cpp")
 target_link_libraries(fire_livwo_io PRIVATE yaml-cpp)
 if(FIRE_LIVWO_IO_BAG)

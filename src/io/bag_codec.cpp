@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <std_msgs/Float64.h>
+#include <std_msgs/Header.h>
 #include <boost/make_shared.hpp>
 
 #include "bag_structure.hpp"
@@ -393,6 +394,8 @@ boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::strin
   return {};
 }
 
+template boost::shared_ptr<std_msgs::Header> instantiate<std_msgs::Header>(
+    const rosbag::MessageInstance&, std::string&);
 template boost::shared_ptr<std_msgs::Float64> instantiate<std_msgs::Float64>(
     const rosbag::MessageInstance&, std::string&);
 template boost::shared_ptr<sensor_msgs::Imu> instantiate<sensor_msgs::Imu>(

@@ -49,7 +49,7 @@ nav_msgs::Odometry to_message(const WheelTwist& w);
 // ---- message -> measurement (the reader) ------------------------------------------------------
 
 /// The message of `mi` when its type and md5sum are Msg's and its bytes walk Msg's layout; else
-/// null with the reason in `why`. Never throws. Instantiated for std_msgs/Float64,
+/// null with the reason in `why`. Never throws. Instantiated for std_msgs/Header, std_msgs/Float64,
 /// sensor_msgs/Imu, sensor_msgs/PointCloud2, sensor_msgs/Image and nav_msgs/Odometry.
 template <typename Msg>
 boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::string& why);

@@ -1,5 +1,6 @@
 // Built when librosbag-storage is missing: the bag classes exist but refuse to work.
 #include <fire_livwo/io/bag_io.hpp>
+#include <fire_livwo/io/radar_bag_reader.hpp>
 
 #include <stdexcept>
 
@@ -23,5 +24,10 @@ BagReader::BagReader(const std::string& path, BagTopics) { unavailable(path); }
 BagReader::~BagReader() = default;
 bool BagReader::next(Measurement&) { return false; }
 const BagReadReport& BagReader::report() const { return report_; }
+
+struct RadarBagReader::Impl {};
+RadarBagReader::RadarBagReader(const std::string& path, RadarBagOptions) { unavailable(path); }
+RadarBagReader::~RadarBagReader() = default;
+bool RadarBagReader::next(RadarBagItem&) { return false; }
 
 }  // namespace fire_livwo

@@ -15,6 +15,7 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Float64.h>
+#include <std_msgs/Header.h>
 
 namespace fire_livwo::io_detail {
 
@@ -61,6 +62,10 @@ bool walk(Walker& w);
 template <>
 inline bool walk<std_msgs::Float64>(Walker& w) {
   return w.skip(8);
+}
+template <>
+inline bool walk<std_msgs::Header>(Walker& w) {
+  return w.header();
 }
 template <>
 inline bool walk<sensor_msgs::Imu>(Walker& w) {

@@ -1,0 +1,108 @@
+// The radar front-end configuration file (radar_config_io.hpp), read with the strict YAML reader.
+#include <fire_livwo/io/radar_config_io.hpp>
+
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "strict_yaml.hpp"
+
+namespace fire_livwo {
+namespace {
+
+using io_detail::above;
+using io_detail::at_least;
+using io_detail::Range;
+using io_detail::YamlMap;
+
+RadarConfig read(const YAML::Node& root_node, const std::string& source) {
+  RadarConfig c;
+  YamlMap root(root_node, "", source);
+
+  YamlMap bag = root.child("bag");
+  c.bag.radar_topic = bag.text("radar_topic");
+  c.bag.trigger_topic = bag.text_or("trigger_topic", c.bag.trigger_topic);
+  c.bag.imu_topic = bag.text_or("imu_topic", c.bag.imu_topic);
+  c.bag.trigger_max_age_s = bag.number_or("trigger_max_age_s", c.bag.trigger_max_age_s, at_least(0.0));
+  c.bag.stamp_offset_s = bag.number_or("stamp_offset_s", c.bag.stamp_offset_s, Range{-1.0, 1.0});
+  bag.finish();
+
+  YamlMap f = root.child("fields");
+  c.fields.x = f.text_or("x", c.fields.x);
+  c.fields.y = f.text_or("y", c.fields.y);
+  c.fields.z = f.text_or("z", c.fields.z);
+  c.fields.doppler = f.text("doppler");
+  c.fields.power = f.text_or("power", c.fields.power);
+  if (f.optional("doppler_sign").IsDefined()) {
+    c.fields.doppler_sign = f.choice<DopplerSign>(
+        "doppler_sign", {{"range_rate", DopplerSign::kRangeRate},
+                         {"negative_range_rate", DopplerSign::kNegativeRangeRate}});
+  }
+  f.finish();
+
+  YamlMap fl = root.child_or_empty("filter");
+  RadarFilterConfig& r = c.filter;
+  r.min_range_m = fl.number_or("min_range_m", r.min_range_m, at_least(0.0));
+  r.max_range_m = fl.number_or("max_range_m", r.max_range_m, above(0.0));
+  r.max_azimuth_deg = fl.number_or("max_azimuth_deg", r.max_azimuth_deg, Range{0.0, 180.0, true});
+  r.max_elevation_deg =
+      fl.number_or("max_elevation_deg", r.max_elevation_deg, Range{0.0, 90.0, true});
+  r.min_power_db = fl.number_or("min_power_db", r.min_power_db);
+  if (!(r.max_range_m > r.min_range_m)) {
+    fl.fail(fl.key_path("max_range_m"), std::to_string(r.max_range_m),
+            "must be > min_range_m (" + std::to_string(r.min_range_m) + ")");
+  }
+  fl.finish();
+
+  YamlMap e = root.child_or_empty("ego_velocity");
+  EgoVelocityConfig& g = c.ego_velocity;
+  const Range open01{0.0, 1.0, true};
+  g.inlier_threshold_mps = e.number_or("inlier_threshold_mps", g.inlier_threshold_mps, above(0.0));
+  g.ransac_success_probability =
+      e.number_or("ransac_success_probability", g.ransac_success_probability,
+                  Range{0.0, 1.0 - 1e-12, true});
+  g.ransac_outlier_ratio =
+      e.number_or("ransac_outlier_ratio", g.ransac_outlier_ratio, Range{0.0, 0.99});
+  g.max_ransac_iterations = e.integer_or("max_ransac_iterations", g.max_ransac_iterations, 1, 100000);
+  g.min_points = e.integer_or("min_points", g.min_points, 3, 1000000);
+  g.min_inliers = e.integer_or("min_inliers", g.min_inliers, 3, 1000000);
+  g.max_condition_number = e.number_or("max_condition_number", g.max_condition_number, at_least(1.0));
+  g.max_sigma_mps = e.number_or("max_sigma_mps", g.max_sigma_mps, above(0.0));
+  g.min_residual_sigma_mps =
+      e.number_or("min_residual_sigma_mps", g.min_residual_sigma_mps, at_least(0.0));
+  g.zero_velocity_threshold_mps =
+      e.number_or("zero_velocity_threshold_mps", g.zero_velocity_threshold_mps, at_least(0.0));
+  g.zero_velocity_quantile = e.number_or("zero_velocity_quantile", g.zero_velocity_quantile, open01);
+  g.zero_velocity_sigma_mps =
+      e.number_or("zero_velocity_sigma_mps", g.zero_velocity_sigma_mps, above(0.0));
+  g.seed = static_cast<std::uint64_t>(e.integer_or("seed", static_cast<int>(g.seed), 0,
+                                                   std::numeric_limits<int>::max()));
+  e.finish();
+  root.finish();
+  return c;
+}
+
+}  // namespace
+
+RadarConfig parse_radar_config(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& ex) {
+    throw std::runtime_error(source + ": not valid YAML: " + ex.what());
+  }
+  return read(root, source);
+}
+
+RadarConfig load_radar_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("radar config '" + path + "' cannot be opened");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_radar_config(ss.str(), path);
+}
+
+}  // namespace fire_livwo
