@@ -5,7 +5,11 @@ fire_livwo_add_test(test_radar_ego_velocity SOURCES test_ego_velocity.cpp LIBS f
 fire_livwo_add_test(test_radar_preprocessing SOURCES test_radar_preprocessing.cpp
                     LIBS fire_livwo::radar)
 if(TARGET fire_livwo::io)
-  # The radar configuration file and the real TI radar + IMU bag (read from ../shared, never copied).
-  fire_livwo_add_test(test_radar_real SOURCES test_radar_config.cpp test_radar_real_bag.cpp
+  fire_livwo_add_test(test_radar_config SOURCES test_radar_config.cpp
+                      LIBS fire_livwo::io fire_livwo::radar)
+endif()
+if(TARGET fire_livwo::io AND FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR)
+  # Bags written by the library and the real TI radar + IMU bag (read from ../shared, never copied).
+  fire_livwo_add_test(test_radar_bag SOURCES test_radar_bag_reader.cpp test_radar_real_bag.cpp
                       LIBS fire_livwo::io fire_livwo::radar)
 endif()
