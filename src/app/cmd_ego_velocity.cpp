@@ -102,8 +102,7 @@ void run_ego_velocity(const EgoVelocityOptions& o) {
                 sum_vx / static_cast<double>(moving));
   }
   std::printf("points          %zu in, %zu kept (non-finite %zu, range %zu, fov %zu, power %zu)\n",
-              counts.input, counts.kept, counts.non_finite, counts.range, counts.fov,
-              counts.power);
+              counts.input, counts.kept, counts.non_finite, counts.range, counts.fov, counts.power);
   if (scans > 0) {
     std::printf("time            %.3f ms per scan (decode, filter, ego velocity)\n",
                 1e3 * seconds / static_cast<double>(scans));
@@ -117,9 +116,9 @@ void run_ego_velocity(const EgoVelocityOptions& o) {
   }
   if (scans == 0) {
     throw CommandError("no radar scan of " + o.bag + " could be processed" +
-                       (first_input_problem.empty() ? std::string(" (topic '") +
-                                                          cfg.bag.radar_topic + "')"
-                                                    : ": " + first_input_problem));
+                       (first_input_problem.empty()
+                            ? std::string(" (topic '") + cfg.bag.radar_topic + "')"
+                            : ": " + first_input_problem));
   }
 }
 

@@ -61,9 +61,9 @@ RadarBagReader::RadarBagReader(const std::string& path, RadarBagOptions options)
   s.o = std::move(options);
   if (s.o.radar_topic.empty()) throw std::invalid_argument("RadarBagReader: radar topic is empty");
   if (!(s.o.trigger_max_age_s >= 0.0) || !std::isfinite(s.o.stamp_offset_s)) {
-    throw std::invalid_argument("RadarBagReader: trigger_max_age_s = " +
-                                format_double(s.o.trigger_max_age_s) + ", stamp_offset_s = " +
-                                format_double(s.o.stamp_offset_s) + ": need >= 0 and finite");
+    throw std::invalid_argument(
+        "RadarBagReader: trigger_max_age_s = " + format_double(s.o.trigger_max_age_s) +
+        ", stamp_offset_s = " + format_double(s.o.stamp_offset_s) + ": need >= 0 and finite");
   }
   s.damaged = io_detail::check_bag_structure(path);  // throws when unsafe to read
   std::vector<std::string> topics{s.o.radar_topic};

@@ -26,7 +26,8 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
   c.bag.radar_topic = bag.text("radar_topic");
   c.bag.trigger_topic = bag.text_or("trigger_topic", c.bag.trigger_topic);
   c.bag.imu_topic = bag.text_or("imu_topic", c.bag.imu_topic);
-  c.bag.trigger_max_age_s = bag.number_or("trigger_max_age_s", c.bag.trigger_max_age_s, at_least(0.0));
+  c.bag.trigger_max_age_s =
+      bag.number_or("trigger_max_age_s", c.bag.trigger_max_age_s, at_least(0.0));
   c.bag.stamp_offset_s = bag.number_or("stamp_offset_s", c.bag.stamp_offset_s, Range{-1.0, 1.0});
   bag.finish();
 
@@ -61,25 +62,27 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
   EgoVelocityConfig& g = c.ego_velocity;
   const Range open01{0.0, 1.0, true};
   g.inlier_threshold_mps = e.number_or("inlier_threshold_mps", g.inlier_threshold_mps, above(0.0));
-  g.ransac_success_probability =
-      e.number_or("ransac_success_probability", g.ransac_success_probability,
-                  Range{0.0, 1.0 - 1e-12, true});
+  g.ransac_success_probability = e.number_or(
+      "ransac_success_probability", g.ransac_success_probability, Range{0.0, 1.0 - 1e-12, true});
   g.ransac_outlier_ratio =
       e.number_or("ransac_outlier_ratio", g.ransac_outlier_ratio, Range{0.0, 0.99});
-  g.max_ransac_iterations = e.integer_or("max_ransac_iterations", g.max_ransac_iterations, 1, 100000);
+  g.max_ransac_iterations =
+      e.integer_or("max_ransac_iterations", g.max_ransac_iterations, 1, 100000);
   g.min_points = e.integer_or("min_points", g.min_points, 3, 1000000);
   g.min_inliers = e.integer_or("min_inliers", g.min_inliers, 3, 1000000);
-  g.max_condition_number = e.number_or("max_condition_number", g.max_condition_number, at_least(1.0));
+  g.max_condition_number =
+      e.number_or("max_condition_number", g.max_condition_number, at_least(1.0));
   g.max_sigma_mps = e.number_or("max_sigma_mps", g.max_sigma_mps, above(0.0));
   g.min_residual_sigma_mps =
       e.number_or("min_residual_sigma_mps", g.min_residual_sigma_mps, at_least(0.0));
   g.zero_velocity_threshold_mps =
       e.number_or("zero_velocity_threshold_mps", g.zero_velocity_threshold_mps, at_least(0.0));
-  g.zero_velocity_quantile = e.number_or("zero_velocity_quantile", g.zero_velocity_quantile, open01);
+  g.zero_velocity_quantile =
+      e.number_or("zero_velocity_quantile", g.zero_velocity_quantile, open01);
   g.zero_velocity_sigma_mps =
       e.number_or("zero_velocity_sigma_mps", g.zero_velocity_sigma_mps, above(0.0));
-  g.seed = static_cast<std::uint64_t>(e.integer_or("seed", static_cast<int>(g.seed), 0,
-                                                   std::numeric_limits<int>::max()));
+  g.seed = static_cast<std::uint64_t>(
+      e.integer_or("seed", static_cast<int>(g.seed), 0, std::numeric_limits<int>::max()));
   e.finish();
   root.finish();
   return c;

@@ -32,8 +32,8 @@ struct SplitMix64 {
 
 /// Normal equations of the inliers in `mask`: A = HᵀH = Σ uuᵀ, b = Hᵀd = −Σ u d.
 void normal_equations(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& d,
-                      const std::vector<std::uint8_t>& mask, Eigen::Matrix3d& A,
-                      Eigen::Vector3d& b, std::size_t& n) {
+                      const std::vector<std::uint8_t>& mask, Eigen::Matrix3d& A, Eigen::Vector3d& b,
+                      std::size_t& n) {
   A.setZero();
   b.setZero();
   n = 0;
@@ -100,7 +100,8 @@ void validate(const EgoVelocityConfig& c) {
   if (!(c.ransac_outlier_ratio >= 0.0 && c.ransac_outlier_ratio < 1.0)) {
     bad("ransac_outlier_ratio", c.ransac_outlier_ratio, "must be in [0, 1)");
   }
-  if (c.max_ransac_iterations < 1) bad("max_ransac_iterations", c.max_ransac_iterations, "must be >= 1");
+  if (c.max_ransac_iterations < 1)
+    bad("max_ransac_iterations", c.max_ransac_iterations, "must be >= 1");
   if (c.min_points < 3) bad("min_points", c.min_points, "must be >= 3");
   if (c.min_inliers < 3) bad("min_inliers", c.min_inliers, "must be >= 3");
   if (!(c.max_condition_number >= 1.0)) {
@@ -125,10 +126,12 @@ EgoVelocityEstimator::EgoVelocityEstimator(const EgoVelocityConfig& config) : co
   validate(config_);
   // Samples needed so that one is outlier-free with the requested probability (3-point model).
   const double good = std::pow(1.0 - config_.ransac_outlier_ratio, 3.0);
-  const double n = good >= 1.0 ? 1.0
-                               : std::ceil(std::log(1.0 - config_.ransac_success_probability) /
-                                           std::log(1.0 - good));
-  iterations_ = static_cast<int>(std::clamp(n, 1.0, static_cast<double>(config_.max_ransac_iterations)));
+  const double n =
+      good >= 1.0
+          ? 1.0
+          : std::ceil(std::log(1.0 - config_.ransac_success_probability) / std::log(1.0 - good));
+  iterations_ =
+      static_cast<int>(std::clamp(n, 1.0, static_cast<double>(config_.max_ransac_iterations)));
 }
 
 void EgoVelocityEstimator::estimate(const RadarScan& scan, EgoVelocityResult& out) {
@@ -160,7 +163,8 @@ void EgoVelocityEstimator::estimate(const RadarScan& scan, EgoVelocityResult& ou
   abs_d_.resize(n);
   for (std::size_t i = 0; i < n; ++i) abs_d_[i] = std::abs(d_[i]);
   const std::size_t k = std::min(
-      n - 1, static_cast<std::size_t>(std::ceil(c.zero_velocity_quantile * static_cast<double>(n))) - 1);
+      n - 1,
+      static_cast<std::size_t>(std::ceil(c.zero_velocity_quantile * static_cast<double>(n))) - 1);
   std::nth_element(abs_d_.begin(), abs_d_.begin() + static_cast<std::ptrdiff_t>(k), abs_d_.end());
   if (abs_d_[k] < c.zero_velocity_threshold_mps) {
     double sse = 0.0;

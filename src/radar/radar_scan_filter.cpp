@@ -33,8 +33,8 @@ void validate(const RadarFilterConfig& c) {
   if (std::isnan(c.min_power_db)) bad("min_power_db", c.min_power_db, "must be a number");
 }
 
-RadarFilterCounts filter_radar_scan(const RadarScan& in, const RadarFilterConfig& c,
-                                    bool use_power, RadarScan& out) {
+RadarFilterCounts filter_radar_scan(const RadarScan& in, const RadarFilterConfig& c, bool use_power,
+                                    RadarScan& out) {
   RadarFilterCounts n;
   n.input = in.points.size();
   out.t = in.t;
@@ -45,8 +45,7 @@ RadarFilterCounts filter_radar_scan(const RadarScan& in, const RadarFilterConfig
   const double max_az = c.max_azimuth_deg * kDegToRad;
   const double max_el = c.max_elevation_deg * kDegToRad;
   for (const RadarPoint& q : in.points) {
-    if (!q.p_R.allFinite() || !std::isfinite(q.doppler) ||
-        (use_power && !std::isfinite(q.power))) {
+    if (!q.p_R.allFinite() || !std::isfinite(q.doppler) || (use_power && !std::isfinite(q.power))) {
       ++n.non_finite;
       continue;
     }

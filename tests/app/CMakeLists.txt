@@ -36,7 +36,7 @@ set_tests_properties(cli_register_names_an_unreadable_file PROPERTIES
   PASS_REGULAR_EXPRESSION "fire_livwo register: error: .*no_such\\.pcd")
 
 # ego-velocity: the real TI radar bag (shared/data/real/ti_mmwave_radar_imu) with the shipped
-# config: 412 scans, 195 moving ones with mean v_x ≈ +0.54 m/s, 211 at zero velocity.
+# config: 412 scans, 201 moving ones with mean v_x = +0.52 m/s, 211 at zero velocity.
 set(ti "${FIRE_LIVWO_SHARED_DIR}/data/real/ti_mmwave_radar_imu/demo_ti_mmwave_rospkg_format.bag")
 if(EXISTS "${ti}" AND FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   add_test(NAME cli_ego_velocity_on_the_real_ti_bag
@@ -45,7 +45,7 @@ if(EXISTS "${ti}" AND FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
                    --out "${CMAKE_CURRENT_BINARY_DIR}/ti_ego_velocity.csv")
   set_tests_properties(cli_ego_velocity_on_the_real_ti_bag PROPERTIES
     PASS_REGULAR_EXPRESSION
-    "scans +412 \\(usable 406: moving 195, zero velocity 211.*mean v_x +\\+0\\.5[0-9][0-9] m/s")
+    "scans +412 \\(usable 412: moving 201, zero velocity 211.*mean v_x +\\+0\\.5[0-9][0-9] m/s")
   add_test(NAME cli_ego_velocity_names_the_missing_doppler_field
            COMMAND fire_livwo_cli ego-velocity --bag "${ti}" --config "${data}/radar_wrong_field.yaml"
                    --out "${CMAKE_CURRENT_BINARY_DIR}/ti_wrong_field.csv")

@@ -127,8 +127,8 @@ TEST(DopplerFactor, GatesRejectOutliersAndDisagreeingScans) {
   EXPECT_TRUE(fl::doppler_point_passes(-0.50, -0.45, 0.05, 0.0, gate));
   EXPECT_FALSE(fl::doppler_point_passes(-0.50, -0.30, 0.05, 0.0, gate));
   EXPECT_TRUE(fl::doppler_point_passes(-0.50, -0.30, 0.05, 0.01, gate));  // uncertain prediction
-  EXPECT_FALSE(fl::doppler_point_passes(-0.50, std::numeric_limits<double>::quiet_NaN(), 0.05,
-                                        0.0, gate));
+  EXPECT_FALSE(
+      fl::doppler_point_passes(-0.50, std::numeric_limits<double>::quiet_NaN(), 0.05, 0.0, gate));
   EXPECT_TRUE(fl::doppler_scan_passes(fl::Vec3d(1.0, 0.1, 0.0), fl::Vec3d(0.8, 0.0, 0.0), gate));
   EXPECT_FALSE(fl::doppler_scan_passes(fl::Vec3d(1.0, 0.1, 0.0), fl::Vec3d(0.4, 0.0, 0.0), gate));
 }

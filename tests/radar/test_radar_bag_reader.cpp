@@ -24,7 +24,8 @@ std::string write_radar_bag(const std::string& name) {
     s.t = 100.0 + 0.1 * k;
     for (int i = 0; i < 10; ++i) {
       RadarPoint p;
-      p.p_R = Eigen::Vector3f(5.0f, 0.3f * static_cast<float>(i - 5), 0.1f * static_cast<float>(i % 3));
+      p.p_R =
+          Eigen::Vector3f(5.0f, 0.3f * static_cast<float>(i - 5), 0.1f * static_cast<float>(i % 3));
       p.doppler = -0.5f;
       p.power = 12.0f;
       s.points.push_back(p);

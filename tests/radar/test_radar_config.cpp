@@ -1,4 +1,5 @@
-// The radar configuration file: defaults, the shipped TI config, strict errors naming key and value.
+// The radar configuration file: defaults, the shipped TI config, strict errors naming key and
+// value.
 #include <fire_livwo/io/radar_config_io.hpp>
 
 #include <gtest/gtest.h>
@@ -67,9 +68,9 @@ TEST(RadarConfig, UnknownKeysAndBadValuesAreErrorsNamingThem) {
   EXPECT_NE(error_of("bag: {radar_topic: /r}\nfields: {power: snr}\n")
                 .find("key 'fields.doppler' = '<missing>': required key is missing"),
             std::string::npos);
-  EXPECT_NE(error_of(head + "filter: {min_range_m: 5, max_range_m: 2}\n")
-                .find("'filter.max_range_m'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(head + "filter: {min_range_m: 5, max_range_m: 2}\n").find("'filter.max_range_m'"),
+      std::string::npos);
   EXPECT_NE(error_of(head + "radar: {}\n").find("key 'radar' = '{}': unknown key"),
             std::string::npos);
   EXPECT_NE(error_of("bag: [").find("radar.yaml: not valid YAML"), std::string::npos);

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -23,7 +23,10 @@ PointCloudMessage ti_cloud(const std::vector<std::array<float, 5>>& pts) {
   c.width = static_cast<std::uint32_t>(pts.size());
   c.point_step = 32;
   c.row_step = c.width * c.point_step;
-  c.fields = {{"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}, {"intensity", 16, 7, 1},
+  c.fields = {{"x", 0, 7, 1},
+              {"y", 4, 7, 1},
+              {"z", 8, 7, 1},
+              {"intensity", 16, 7, 1},
               {"velocity", 20, 7, 1}};
   c.data.assign(c.row_step, 0);
   const std::uint32_t offsets[5] = {0, 4, 8, 16, 20};
@@ -52,7 +55,8 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(RadarPreprocessing, TiLayoutIsDecodedByFieldNameAndSign) {
-  const PointCloudMessage c = ti_cloud({{3.0f, 1.0f, 0.5f, 20.0f, -0.7f}, {5.0f, -2.0f, 0.0f, 9.0f, 0.3f}});
+  const PointCloudMessage c =
+      ti_cloud({{3.0f, 1.0f, 0.5f, 20.0f, -0.7f}, {5.0f, -2.0f, 0.0f, 9.0f, 0.3f}});
   RadarScan s;
   decode_radar_cloud(c, ti_mapping(), s);
   ASSERT_EQ(s.points.size(), 2u);
@@ -69,7 +73,8 @@ TEST(RadarPreprocessing, TiLayoutIsDecodedByFieldNameAndSign) {
   // Big-endian values are swapped.
   PointCloudMessage be = c;
   be.is_bigendian = true;
-  for (std::size_t i = 0; i + 4 <= be.data.size(); i += 4) std::reverse(&be.data[i], &be.data[i + 4]);
+  for (std::size_t i = 0; i + 4 <= be.data.size(); i += 4)
+    std::reverse(&be.data[i], &be.data[i + 4]);
   decode_radar_cloud(be, ti_mapping(), s);
   EXPECT_EQ(s.points[1].p_R, Eigen::Vector3f(5.0f, -2.0f, 0.0f));
 }
@@ -79,8 +84,10 @@ TEST(RadarPreprocessing, MalformedCloudsGiveErrorsNamingMessageFieldAndValue) {
   RadarScan s;
   RadarFieldMapping m = ti_mapping();
   m.doppler = "doppler";  // this library's own name: absent from a TI cloud
-  const std::string e1 = error_of([&] { decode_radar_cloud(c, m, s, "topic '/ti' record time 7 s"); });
-  EXPECT_NE(e1.find("topic '/ti' record time 7 s: no Doppler field 'doppler'"), std::string::npos) << e1;
+  const std::string e1 =
+      error_of([&] { decode_radar_cloud(c, m, s, "topic '/ti' record time 7 s"); });
+  EXPECT_NE(e1.find("topic '/ti' record time 7 s: no Doppler field 'doppler'"), std::string::npos)
+      << e1;
   EXPECT_NE(e1.find("(the cloud has: x y z intensity velocity)"), std::string::npos) << e1;
   m = ti_mapping();
   m.power = "snr_db";
@@ -88,18 +95,21 @@ TEST(RadarPreprocessing, MalformedCloudsGiveErrorsNamingMessageFieldAndValue) {
             std::string::npos);
   PointCloudMessage shorter = c;
   shorter.data.resize(20);
-  EXPECT_NE(error_of([&] { decode_radar_cloud(shorter, ti_mapping(), s); })
-                .find("data holds 20 bytes, but row_step 32 x height 1 = 32"),
+  EXPECT_NE(error_of([&] {
+              decode_radar_cloud(shorter, ti_mapping(), s);
+            }).find("data holds 20 bytes, but row_step 32 x height 1 = 32"),
             std::string::npos);
   PointCloudMessage bad_type = c;
   bad_type.fields[4].datatype = 42;
-  EXPECT_NE(error_of([&] { decode_radar_cloud(bad_type, ti_mapping(), s); })
-                .find("field 'velocity' has unknown datatype 42"),
+  EXPECT_NE(error_of([&] {
+              decode_radar_cloud(bad_type, ti_mapping(), s);
+            }).find("field 'velocity' has unknown datatype 42"),
             std::string::npos);
   PointCloudMessage overflow = c;
   overflow.fields[4].offset = 30;
-  EXPECT_NE(error_of([&] { decode_radar_cloud(overflow, ti_mapping(), s); })
-                .find("field 'velocity' (offset 30, 4 bytes) does not fit in point_step 32"),
+  EXPECT_NE(error_of([&] {
+              decode_radar_cloud(overflow, ti_mapping(), s);
+            }).find("field 'velocity' (offset 30, 4 bytes) does not fit in point_step 32"),
             std::string::npos);
   // An empty cloud decodes to an empty scan.
   decode_radar_cloud(ti_cloud({}), ti_mapping(), s);
@@ -116,15 +126,15 @@ TEST(RadarPreprocessing, FilterDropsAndCountsEachReason) {
     q.power = p;
     in.points.push_back(q);
   };
-  add(5.0f, 0.0f, 0.0f, -1.0f, 20.0f);   // kept
-  add(nan, 0.0f, 0.0f, -1.0f, 20.0f);    // non-finite position
-  add(5.0f, 0.0f, 0.0f, nan, 20.0f);     // non-finite Doppler
-  add(0.1f, 0.0f, 0.0f, -1.0f, 20.0f);   // too close
-  add(150.0f, 0.0f, 0.0f, -1.0f, 20.0f); // too far
-  add(1.0f, 3.0f, 0.0f, 0.0f, 20.0f);    // azimuth 71.6°
-  add(-5.0f, 0.0f, 0.0f, 1.0f, 20.0f);   // behind
-  add(1.0f, 0.0f, 2.0f, 0.0f, 20.0f);    // elevation 63.4°
-  add(5.0f, 1.0f, 0.5f, -1.0f, 3.0f);    // weak
+  add(5.0f, 0.0f, 0.0f, -1.0f, 20.0f);    // kept
+  add(nan, 0.0f, 0.0f, -1.0f, 20.0f);     // non-finite position
+  add(5.0f, 0.0f, 0.0f, nan, 20.0f);      // non-finite Doppler
+  add(0.1f, 0.0f, 0.0f, -1.0f, 20.0f);    // too close
+  add(150.0f, 0.0f, 0.0f, -1.0f, 20.0f);  // too far
+  add(1.0f, 3.0f, 0.0f, 0.0f, 20.0f);     // azimuth 71.6°
+  add(-5.0f, 0.0f, 0.0f, 1.0f, 20.0f);    // behind
+  add(1.0f, 0.0f, 2.0f, 0.0f, 20.0f);     // elevation 63.4°
+  add(5.0f, 1.0f, 0.5f, -1.0f, 3.0f);     // weak
   RadarScan out;
   const RadarFilterConfig cfg;
   RadarFilterCounts n = filter_radar_scan(in, cfg, true, out);

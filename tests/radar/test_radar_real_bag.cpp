@@ -23,7 +23,8 @@ namespace {
 
 const std::string kDir = std::string(FIRE_LIVWO_SHARED_DIR) + "/data/real/ti_mmwave_radar_imu";
 const std::string kBag = kDir + "/demo_ti_mmwave_rospkg_format.bag";
-const std::string kConfig = std::string(FIRE_LIVWO_SOURCE_DIR) + "/config/radar/ti_mmwave_rospkg.yaml";
+const std::string kConfig =
+    std::string(FIRE_LIVWO_SOURCE_DIR) + "/config/radar/ti_mmwave_rospkg.yaml";
 
 struct ScanResult {
   double t = 0.0;
@@ -147,9 +148,9 @@ TEST(RadarRealBag, ZeroVelocityAgreesWithTheImuAndMotionIsForward) {
   std::cout << "[ figures  ] scans " << r.scans.size() << ", IMU at rest " << imu_rest
             << ", zero velocity " << zero << " (" << zero_at_imu_rest << " both), agreement "
             << agreement << ", max |w x p_I_R| at zero velocity " << max_lever_arm_speed
-            << " m/s; rest windows " << rest_window_zero << "/" << rest_window
-            << " zero; moving " << ok << "/" << moving << " ok, mean v_x " << mean_vx
-            << " m/s, max |v| " << max_speed << " m/s; " << 1e3 * r.seconds / static_cast<double>(r.scans.size())
+            << " m/s; rest windows " << rest_window_zero << "/" << rest_window << " zero; moving "
+            << ok << "/" << moving << " ok, mean v_x " << mean_vx << " m/s, max |v| " << max_speed
+            << " m/s; " << 1e3 * r.seconds / static_cast<double>(r.scans.size())
             << " ms per scan\n";
   // Every scan the IMU calls at rest is zero velocity (the issue's ≥ 95 % criterion).
   EXPECT_GE(static_cast<double>(zero_at_imu_rest) / static_cast<double>(imu_rest), 0.95);

@@ -65,17 +65,17 @@ inline DopplerTiming doppler_timing(const PoseTrack& track, double t, double t_e
 
 /// One static radar point's Doppler measurement and the radar's mounting.
 struct DopplerMeasurement {
-  Vec3d u_R = Vec3d::UnitX();       ///< unit direction of the point in R
-  double range_rate_mps = 0.0;      ///< measured range rate d (positive receding) [m/s]
-  double sigma_mps = 0.05;          ///< standard deviation of d [m/s], > 0
-  Vec3d p_I_R = Vec3d::Zero();      ///< radar origin in I (lever arm) [m]
-  DopplerTiming timing;             ///< motion between the radar stamp and the frame end
+  Vec3d u_R = Vec3d::UnitX();   ///< unit direction of the point in R
+  double range_rate_mps = 0.0;  ///< measured range rate d (positive receding) [m/s]
+  double sigma_mps = 0.05;      ///< standard deviation of d [m/s], > 0
+  Vec3d p_I_R = Vec3d::Zero();  ///< radar origin in I (lever arm) [m]
+  DopplerTiming timing;         ///< motion between the radar stamp and the frame end
 };
 
 /// Whitened residual and its 1×3 Jacobian row blocks (see the file comment).
 struct DopplerRows {
-  double residual = 0.0;        ///< (h − d) / σ_d
-  double predicted_mps = 0.0;   ///< h, the predicted range rate [m/s]
+  double residual = 0.0;       ///< (h − d) / σ_d
+  double predicted_mps = 0.0;  ///< h, the predicted range rate [m/s]
   Eigen::RowVector3d d_r_d_theta = Eigen::RowVector3d::Zero();  ///< ∂r/∂δθ of R_G_I
   Eigen::RowVector3d d_r_d_v = Eigen::RowVector3d::Zero();      ///< ∂r/∂δv_G
   Eigen::RowVector3d d_r_d_bg = Eigen::RowVector3d::Zero();     ///< ∂r/∂δb_g
@@ -212,9 +212,9 @@ class DopplerExtrinsicFactor {
   template <class State>
   bool residual(const State& x, Eigen::Matrix<typename State::Scalar, 1, 1>& r) const {
     using T = typename State::Scalar;
-    const Vec3<T> v_R = doppler_radar_velocity<T>(
-        x.template get<nav::R_G_I>(), x.template get<nav::v_G>(), x.template get<nav::b_g>(),
-        x.template get<nav::R_I_R>(), m_);
+    const Vec3<T> v_R =
+        doppler_radar_velocity<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
+                                  x.template get<nav::b_g>(), x.template get<nav::R_I_R>(), m_);
     r(0) = (-m_.u_R.cast<T>().dot(v_R) - T(m_.range_rate_mps)) / T(m_.sigma_mps);
     return true;
   }

@@ -15,10 +15,10 @@ namespace fire_livwo {
 
 /// One radar's front end as configured.
 struct RadarConfig {
-  RadarBagOptions bag;              ///< section `bag`
-  RadarFieldMapping fields;         ///< section `fields`
-  RadarFilterConfig filter;         ///< section `filter`
-  EgoVelocityConfig ego_velocity;   ///< section `ego_velocity`
+  RadarBagOptions bag;             ///< section `bag`
+  RadarFieldMapping fields;        ///< section `fields`
+  RadarFilterConfig filter;        ///< section `filter`
+  EgoVelocityConfig ego_velocity;  ///< section `ego_velocity`
 };
 
 /// Loads a radar configuration.

@@ -32,19 +32,19 @@ namespace fire_livwo {
 
 /// Parameters of EgoVelocityEstimator (defaults: reve's, ../shared/REFERENCES.md).
 struct EgoVelocityConfig {
-  double inlier_threshold_mps = 0.15;        ///< |dᵢ + uᵢ·v| of an inlier [m/s]
-  double ransac_success_probability = 0.999; ///< chance that one sample is outlier-free
-  double ransac_outlier_ratio = 0.4;         ///< assumed outlier share (sets the iterations)
-  int max_ransac_iterations = 100;           ///< cap on the iterations
-  int min_points = 5;                        ///< fewer points: not estimated
-  int min_inliers = 5;                       ///< smaller consensus: rejected
-  double max_condition_number = 1.0e3;       ///< cond(HᵀH) above: rejected (bad geometry)
-  double max_sigma_mps = 0.2;                ///< a σ of v above: rejected [m/s]
-  double min_residual_sigma_mps = 0.01;      ///< floor of σ̂ (few inliers) [m/s]
-  double zero_velocity_threshold_mps = 0.05; ///< |d| quantile below: zero velocity [m/s]
-  double zero_velocity_quantile = 0.75;      ///< which quantile of |d| (1 = all points)
-  double zero_velocity_sigma_mps = 0.025;    ///< σ of each axis at zero velocity [m/s]
-  std::uint64_t seed = 1;                    ///< sampler seed
+  double inlier_threshold_mps = 0.15;         ///< |dᵢ + uᵢ·v| of an inlier [m/s]
+  double ransac_success_probability = 0.999;  ///< chance that one sample is outlier-free
+  double ransac_outlier_ratio = 0.4;          ///< assumed outlier share (sets the iterations)
+  int max_ransac_iterations = 100;            ///< cap on the iterations
+  int min_points = 5;                         ///< fewer points: not estimated
+  int min_inliers = 5;                        ///< smaller consensus: rejected
+  double max_condition_number = 1.0e3;        ///< cond(HᵀH) above: rejected (bad geometry)
+  double max_sigma_mps = 0.2;                 ///< a σ of v above: rejected [m/s]
+  double min_residual_sigma_mps = 0.01;       ///< floor of σ̂ (few inliers) [m/s]
+  double zero_velocity_threshold_mps = 0.05;  ///< |d| quantile below: zero velocity [m/s]
+  double zero_velocity_quantile = 0.75;       ///< which quantile of |d| (1 = all points)
+  double zero_velocity_sigma_mps = 0.025;     ///< σ of each axis at zero velocity [m/s]
+  std::uint64_t seed = 1;                     ///< sampler seed
 };
 
 /// @throws std::invalid_argument naming the field and value of an impossible parameter.
@@ -52,12 +52,12 @@ void validate(const EgoVelocityConfig& config);
 
 /// Outcome of one scan.
 enum class EgoVelocityStatus {
-  kOk = 0,            ///< velocity estimated from the inliers
-  kZeroVelocity,      ///< standing still (v_R = 0)
-  kTooFewPoints,      ///< fewer than min_points points
-  kNoConsensus,       ///< no sample reached min_inliers
-  kIllConditioned,    ///< cond(HᵀH) > max_condition_number
-  kTooUncertain       ///< a σ of v above max_sigma_mps
+  kOk = 0,          ///< velocity estimated from the inliers
+  kZeroVelocity,    ///< standing still (v_R = 0)
+  kTooFewPoints,    ///< fewer than min_points points
+  kNoConsensus,     ///< no sample reached min_inliers
+  kIllConditioned,  ///< cond(HᵀH) > max_condition_number
+  kTooUncertain     ///< a σ of v above max_sigma_mps
 };
 
 /// Name of a status ("ok", "zero_velocity", ...).
@@ -67,8 +67,8 @@ const char* to_string(EgoVelocityStatus s);
 /// kTooUncertain as well (to show what was rejected); usable() says whether to trust them.
 struct EgoVelocityResult {
   EgoVelocityStatus status = EgoVelocityStatus::kTooFewPoints;  ///< outcome
-  Eigen::Vector3d v_R = Eigen::Vector3d::Zero();  ///< radar velocity in R [m/s]
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  ///< its covariance [m²/s²]
+  Eigen::Vector3d v_R = Eigen::Vector3d::Zero();                ///< radar velocity in R [m/s]
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();                ///< its covariance [m²/s²]
   std::vector<std::uint8_t> inlier;  ///< per input point: 1 static (inlier), 0 outlier
   std::size_t points = 0;            ///< points used
   std::size_t inliers = 0;           ///< inlier count
@@ -108,12 +108,12 @@ class EgoVelocityEstimator {
  private:
   EgoVelocityConfig config_;
   int iterations_ = 0;
-  std::vector<Eigen::Vector3d> u_;     // unit directions of the usable points
-  std::vector<double> d_;              // their range rates
-  std::vector<std::size_t> index_;     // their index in the scan
-  std::vector<double> abs_d_;          // scratch for the quantile
-  std::vector<std::uint8_t> mask_;     // scratch inlier mask (usable points)
-  std::vector<std::uint8_t> best_;     // best inlier mask (usable points)
+  std::vector<Eigen::Vector3d> u_;  // unit directions of the usable points
+  std::vector<double> d_;           // their range rates
+  std::vector<std::size_t> index_;  // their index in the scan
+  std::vector<double> abs_d_;       // scratch for the quantile
+  std::vector<std::uint8_t> mask_;  // scratch inlier mask (usable points)
+  std::vector<std::uint8_t> best_;  // best inlier mask (usable points)
 };
 
 }  // namespace fire_livwo

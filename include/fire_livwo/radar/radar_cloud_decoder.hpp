@@ -18,11 +18,11 @@ namespace fire_livwo {
 
 /// Which fields of a radar cloud mean what.
 struct RadarFieldMapping {
-  std::string x = "x";                ///< position fields [m] in the radar frame R
-  std::string y = "y";                ///< (see x)
-  std::string z = "z";                ///< (see x)
-  std::string doppler = "doppler";    ///< Doppler field [m/s] (required in every cloud)
-  std::string power;                  ///< power / SNR / intensity field [dB]; "" = none
+  std::string x = "x";              ///< position fields [m] in the radar frame R
+  std::string y = "y";              ///< (see x)
+  std::string z = "z";              ///< (see x)
+  std::string doppler = "doppler";  ///< Doppler field [m/s] (required in every cloud)
+  std::string power;                ///< power / SNR / intensity field [dB]; "" = none
   DopplerSign doppler_sign = DopplerSign::kRangeRate;  ///< sign convention of `doppler`
 };
 

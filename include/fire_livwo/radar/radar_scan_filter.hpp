@@ -15,7 +15,7 @@ struct RadarFilterConfig {
   double max_range_m = 100.0;       ///< farther points are dropped [m]
   double max_azimuth_deg = 60.0;    ///< |atan2(y, x)| above this is dropped [deg]
   double max_elevation_deg = 60.0;  ///< |atan2(z, √(x² + y²))| above this is dropped [deg]
-  double min_power_db = 5.0;        ///< weaker returns are dropped [dB] (when a power field is mapped)
+  double min_power_db = 5.0;  ///< weaker returns are dropped [dB] (when a power field is mapped)
 };
 
 /// @throws std::invalid_argument naming the field and value when a threshold is impossible

@@ -47,26 +47,26 @@ inline int point_field_size(std::uint8_t datatype) {
 
 /// One named field of a point record.
 struct PointFieldInfo {
-  std::string name;            ///< e.g. "x", "velocity", "snr_db"
-  std::uint32_t offset = 0;    ///< byte offset inside a point record
-  std::uint8_t datatype = 7;   ///< PointFieldType code
-  std::uint32_t count = 1;     ///< values of the field (only the first is read)
+  std::string name;           ///< e.g. "x", "velocity", "snr_db"
+  std::uint32_t offset = 0;   ///< byte offset inside a point record
+  std::uint8_t datatype = 7;  ///< PointFieldType code
+  std::uint32_t count = 1;    ///< values of the field (only the first is read)
 };
 
 /// A cloud's bytes and layout. `t` is the stamp the reader resolved (header stamp, or the
 /// trigger's when the driver leaves the header stamp unset); `header_stamp` is the raw one.
 struct PointCloudMessage {
-  double t = 0.0;                     ///< resolved scan stamp [s]
-  double header_stamp = 0.0;          ///< header.stamp as published [s]
-  double record_time = 0.0;           ///< bag record time [s] (another clock; for messages only)
-  std::string frame_id;               ///< header.frame_id
-  std::uint32_t height = 1;           ///< rows
-  std::uint32_t width = 0;            ///< points per row
-  std::uint32_t point_step = 0;       ///< bytes per point
-  std::uint32_t row_step = 0;         ///< bytes per row
-  bool is_bigendian = false;          ///< byte order of the values
-  std::vector<PointFieldInfo> fields; ///< layout of a point record
-  std::vector<std::uint8_t> data;     ///< row_step × height bytes
+  double t = 0.0;                      ///< resolved scan stamp [s]
+  double header_stamp = 0.0;           ///< header.stamp as published [s]
+  double record_time = 0.0;            ///< bag record time [s] (another clock; for messages only)
+  std::string frame_id;                ///< header.frame_id
+  std::uint32_t height = 1;            ///< rows
+  std::uint32_t width = 0;             ///< points per row
+  std::uint32_t point_step = 0;        ///< bytes per point
+  std::uint32_t row_step = 0;          ///< bytes per row
+  bool is_bigendian = false;           ///< byte order of the values
+  std::vector<PointFieldInfo> fields;  ///< layout of a point record
+  std::vector<std::uint8_t> data;      ///< row_step × height bytes
 
   /// Number of points (width × height).
   [[nodiscard]] std::size_t size() const {
@@ -104,7 +104,8 @@ struct PointCloudMessage {
       if (s == 0) {
         return "field '" + f.name + "' has unknown datatype " + std::to_string(f.datatype);
       }
-      if (n > 0 && static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(s) > point_step) {
+      if (n > 0 &&
+          static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(s) > point_step) {
         return "field '" + f.name + "' (offset " + std::to_string(f.offset) + ", " +
                std::to_string(s) + " bytes) does not fit in point_step " +
                std::to_string(point_step);
