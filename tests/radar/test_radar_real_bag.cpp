@@ -1,13 +1,13 @@
 // The radar front end on the real TI mmWave radar + IMU bag (../shared/data/real/
 // ti_mmwave_radar_imu, christopherdoer/reve): trigger stamps, zero velocity while the IMU says the
 // platform is at rest (and only lever-arm motion when it turns in place), forward motion while
-// moving.
+// moving, and velocity changes that the integrated IMU predicts.
 #include <fire_livwo/io/radar_bag_reader.hpp>
 #include <fire_livwo/io/radar_config_io.hpp>
 #include <fire_livwo/radar/radar_front_end.hpp>
 
 #include <gtest/gtest.h>
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
@@ -80,6 +80,19 @@ bool imu_at_rest(const std::vector<ImuSample>& imu, double t) {
   return n > 10 && max_gyro < 0.03 && hi - lo < 0.3;
 }
 
+/// The published radar → IMU rotation (calib_ti_mmwave_rospkg.yaml: q_b_r, Hamilton x, y, z, w).
+Eigen::Matrix3d R_I_R_published() {
+  return Eigen::Quaterniond(-0.0746967504749, 0.923218461092, 0.375992995522, -0.0267831268675)
+      .normalized()
+      .toRotationMatrix();
+}
+/// The TI driver publishes its cloud with x forward (y left); the TI sensor's own frame has y
+/// forward (x right): p_native = Rz(+90°)·p_cloud. The published rotation fits the IMU data only
+/// for the sensor's own frame (see ConsecutiveVelocitiesAgreeWithTheIntegratedImu).
+Eigen::Matrix3d R_I_R_cloud() {
+  return R_I_R_published() *
+         Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 /// The radar origin in the IMU frame (calib_ti_mmwave_rospkg.yaml: l_b_r) [m].
 const Eigen::Vector3d kP_I_R(0.03, 0.03, -0.06);
 
@@ -164,6 +177,92 @@ TEST(RadarRealBag, ZeroVelocityAgreesWithTheImuAndMotionIsForward) {
   EXPECT_GT(mean_vx, 0.3);
   EXPECT_LT(mean_vx, 0.8);
   EXPECT_LT(max_speed, 3.0);
+}
+
+/// RMS error [m/s] of predicting the radar-derived IMU velocity of scan k + h from scan k with
+/// the integrated IMU (v_0(k) + ∫(R_0_I f + g_0) dt in the start frame 0), and with constant
+/// velocity, over the moving scans. Attitude R_0_I from the gyro; gyro bias and gravity from the
+/// first 10 s (at rest).
+struct PairErrors {
+  int pairs = 0;
+  double rms_imu = 0.0;
+  double rms_cv = 0.0;
+};
+PairErrors imu_prediction_errors(const RealRun& r, const Eigen::Matrix3d& R_I_R, std::size_t h) {
+  const std::vector<ImuSample>& imu = r.imu;
+  const double t0 = imu.front().t;
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), f0 = Eigen::Vector3d::Zero();
+  int n0 = 0;
+  for (const auto& s : imu) {
+    if (s.t - t0 > 10.0) break;
+    bg += s.gyro;
+    f0 += s.acc;
+    ++n0;
+  }
+  bg /= n0;
+  const Eigen::Vector3d g0 = -f0 / n0;  // gravity in the start frame
+  std::vector<Eigen::Matrix3d> R(imu.size(), Eigen::Matrix3d::Identity());  // R_0_I
+  for (std::size_t i = 1; i < imu.size(); ++i) {
+    const Eigen::Vector3d phi =
+        (0.5 * (imu[i].gyro + imu[i - 1].gyro) - bg) * (imu[i].t - imu[i - 1].t);
+    R[i] = phi.norm() < 1e-15
+               ? R[i - 1]
+               : Eigen::Matrix3d(R[i - 1] * Eigen::AngleAxisd(phi.norm(), phi.normalized()));
+  }
+  auto index_at = [&](double t) {
+    const auto it = std::lower_bound(imu.begin(), imu.end(), t,
+                                     [](const ImuSample& s, double tt) { return s.t < tt; });
+    return std::min(static_cast<std::size_t>(it - imu.begin()), imu.size() - 1);
+  };
+  auto v0_of = [&](const ScanResult& s) {
+    const std::size_t i = index_at(s.t);
+    const Eigen::Vector3d v_I = R_I_R * s.ego.v_R - (imu[i].gyro - bg).cross(kP_I_R);
+    return Eigen::Vector3d(R[i] * v_I);
+  };
+  PairErrors out;
+  double sse_imu = 0.0, sse_cv = 0.0;
+  for (std::size_t k = 0; k + h < r.scans.size(); ++k) {
+    const ScanResult& a = r.scans[k];
+    const ScanResult& b = r.scans[k + h];
+    if (a.ego.status != EgoVelocityStatus::kOk || b.ego.status != EgoVelocityStatus::kOk) continue;
+    if (b.t - a.t > 0.12 * static_cast<double>(h)) continue;  // a scan missing in between
+    Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+    for (std::size_t i = index_at(a.t) > 0 ? index_at(a.t) - 1 : 0;
+         i < imu.size() && imu[i].t < b.t; ++i) {
+      const double t_next = std::min(b.t, i + 1 < imu.size() ? imu[i + 1].t : b.t);
+      const double t_this = std::max(a.t, imu[i].t);
+      if (t_next > t_this) dv += (R[i] * imu[i].acc + g0) * (t_next - t_this);
+    }
+    const Eigen::Vector3d va = v0_of(a), vb = v0_of(b);
+    sse_imu += (va + dv - vb).squaredNorm();
+    sse_cv += (va - vb).squaredNorm();
+    ++out.pairs;
+  }
+  out.rms_imu = std::sqrt(sse_imu / std::max(1, out.pairs));
+  out.rms_cv = std::sqrt(sse_cv / std::max(1, out.pairs));
+  return out;
+}
+
+TEST(RadarRealBag, ConsecutiveVelocitiesAgreeWithTheIntegratedImu) {
+  // IMU plausibility of the radar's velocities and of the extrinsic rotation: the handheld
+  // platform accelerates by several m/s², so over 0.5–1 s the IMU must predict the change of the
+  // radar's velocity far better than the constant-velocity guess. It does with the published
+  // rotation applied to the sensor's own frame (R_I_R_cloud); applied to the driver's x-forward
+  // cloud as it stands, the published rotation is worse than no IMU at all.
+  SKIP_WITHOUT_BAG();
+  const RealRun& r = real_run();
+  for (std::size_t h : {5u, 10u}) {
+    const PairErrors cloud = imu_prediction_errors(r, R_I_R_cloud(), h);
+    const PairErrors as_published = imu_prediction_errors(r, R_I_R_published(), h);
+    std::cout << "[ figures  ] " << cloud.pairs << " moving scan pairs " << h
+              << " scans apart: IMU prediction off by " << cloud.rms_imu
+              << " m/s RMS (published rotation as is: " << as_published.rms_imu
+              << "), constant velocity " << cloud.rms_cv << " m/s\n";
+    ASSERT_GT(cloud.pairs, 150);
+    EXPECT_LT(cloud.rms_imu, 0.3);
+    EXPECT_LT(cloud.rms_imu, 0.35 * cloud.rms_cv);
+    EXPECT_GT(as_published.rms_imu, as_published.rms_cv);
+  }
 }
 
 }  // namespace
