@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -136,7 +137,9 @@ EgoVelocityEstimator::EgoVelocityEstimator(const EgoVelocityConfig& config) : co
 
 void EgoVelocityEstimator::estimate(const RadarScan& scan, EgoVelocityResult& out) {
   const EgoVelocityConfig& c = config_;
+  std::vector<std::uint8_t> flags = std::move(out.inlier);  // keep its capacity across scans
   out = EgoVelocityResult{};
+  out.inlier = std::move(flags);
   out.inlier.assign(scan.points.size(), 0);
   u_.clear();
   d_.clear();
