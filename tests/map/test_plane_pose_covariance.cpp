@@ -162,13 +162,19 @@ TEST(PlanePoseCovariance, PlaneCarriesTheRigidErrorOfItsScan) {
   // matches the plane's pose_rotation_covariance, pose_rotation_position_covariance and
   // pose_covariance (whose mean over points equals the centroid's up to the spread term).
   const LidarNoiseModel lidar;
-  std::vector<Eigen::Vector3d> scan;
-  std::mt19937 rng(21);
-  std::uniform_real_distribution<double> u(0.05, 0.45);
-  for (int i = 0; i < 30; ++i) scan.emplace_back(u(rng), 6.0 + 0.001 * u(rng), u(rng));
   ScanPose pose;
   pose.R_G_I = so3::Exp(Eigen::Vector3d(0.1, -0.2, 0.7));
-  pose.p_G_I = Eigen::Vector3d(3.0, -1.0, 0.5);
+  pose.p_G_I = Eigen::Vector3d(-3.0, -1.0, 0.5);
+  // A patch inside one root voxel (centre (3.25, −0.75, 0.25)), 6 m from the sensor.
+  const Eigen::Vector3d c(3.25, -0.75, 0.25);
+  const Eigen::Vector3d a = Eigen::Vector3d(0.2, 1.0, 0.1).normalized();
+  const Eigen::Vector3d b = a.cross(Eigen::Vector3d::UnitX()).normalized();
+  std::vector<Eigen::Vector3d> scan;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  for (int i = 0; i < 30; ++i) {
+    scan.push_back(pose.R_G_I.transpose() * (c + u(rng) * a + u(rng) * b - pose.p_G_I));
+  }
   Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Random();  // correlated, SPD
   pose.cov_pose = 1e-6 * (B * B.transpose() + Eigen::Matrix<double, 6, 6>::Identity());
   VoxelMap map;
