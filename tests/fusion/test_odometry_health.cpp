@@ -86,9 +86,10 @@ TEST(OdometryHealth, LostWhileScansContradictTheMapNoMapWritesThenRecovers) {
 }
 
 // The clip's position NEES. A consistent filter gives a mean of 3 and ≥ 90 % of the frames within
-// 3σ; this one does not yet (measured: mean ≈ 76, ≈ 29 % within 3σ: a vertical drift of ≈ 0.3 %
-// of the distance that no noise term of the model covers). Without the map's common error
-// (LidarChannelConfig::map_error_common) the mean is ≈ 700. The bounds guard that progress.
+// 3σ. Measured with the map's position and heading error inherited by the pose
+// (LidarChannelConfig::map_error_correlated): mean ≈ 0.35, 100 % within 3σ — conservative, the σ
+// carries the prior's 10 mrad heading over the whole run. With the map's error independent of the
+// prior (Woodbury) the mean is ≈ 18 and ≈ 38 % are within 3σ; with the map's error per point ≈ 700.
 TEST(OdometryHealth, PositionNeesOnTheClip) {
   const Scenario sc = load_scenario_file(test::clip_path());
   double nees_sum = 0.0;
@@ -110,8 +111,9 @@ TEST(OdometryHealth, PositionNeesOnTheClip) {
   const double frac = static_cast<double>(within) / static_cast<double>(n);
   std::printf("clip NEES: mean %.2f over %zu frames, error within 3 sigma on %.1f %%\n", mean, n,
               100.0 * frac);
-  EXPECT_LT(mean, 150.0);
-  EXPECT_GT(frac, 0.2);
+  EXPECT_LT(mean, 3.0);    // not overconfident on average ...
+  EXPECT_GT(frac, 0.9);    // ... nor on most frames
+  EXPECT_GT(mean, 0.05);   // and not uselessly inflated (σ < 4.5× the error RMS)
 }
 
 }  // namespace

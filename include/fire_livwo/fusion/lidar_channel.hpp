@@ -111,11 +111,11 @@ class LidarChannel {
     // scan-pose terms at the body), treated as one rigid error common to every match, in the
     // filter's pose error coordinates: δθ_m = Rᵀ δφ (right perturbation), δp_m.
     map_pose_cov_.setZero();
+    map_cov_G_.setZero();
     if (config_.map_error_common && sum_w > 0.0) {
-      Eigen::Matrix<double, 6, 6> T = Eigen::Matrix<double, 6, 6>::Identity();
-      T.template topLeftCorner<3, 3>() = R.transpose();
-      map_pose_cov_ = T * (map_cov / sum_w) * T.transpose();
-      map_pose_cov_ = 0.5 * (map_pose_cov_ + map_pose_cov_.transpose()).eval();
+      map_cov_G_ = map_cov / sum_w;
+      map_cov_G_ = 0.5 * (map_cov_G_ + map_cov_G_.transpose()).eval();
+      map_pose_cov_ = to_body(R, map_cov_G_);
     }
     prepare_map_relative();
     report.matched_first = static_cast<int>(assoc_.size());
@@ -169,9 +169,7 @@ class LidarChannel {
     Matrix6 Hp = projection_.project_information(H);
     Vector6 gp = projection_.project_gradient(g);
     if (config_.map_error_common && map_relative_) {
-      Matrix6 P_att = Matrix6::Zero();
-      P_att.template topLeftCorner<3, 3>() = map_pose_cov_.template topLeftCorner<3, 3>();
-      marginalise_independent(P_att, Hp, gp);
+      marginalise_independent(P_tilt_, Hp, gp);
       map_relative_position(R, t, Hp, gp);
     } else if (config_.map_error_common) {
       marginalise_independent(map_pose_cov_, Hp, gp);
@@ -263,28 +261,41 @@ class LidarChannel {
     g = lu.solve(g);
   }
 
-  // The map's POSITION error is inherited (map_error_correlated): this filter built the map from
-  // earlier poses, whose position error the current one still carries — nothing in LIO observes
-  // absolute position. The position error is e = e_m + δ, e_m ~ N(0, P_m,pp) the map's, δ what
+  // A covariance over (δφ in G, δp) in the filter's (δθ = Rᵀ δφ, δp).
+  static Matrix6 to_body(const Mat3d& R, const Matrix6& C_G) {
+    Matrix6 T = Matrix6::Identity();
+    T.template topLeftCorner<3, 3>() = R.transpose();
+    const Matrix6 C = T * C_G * T.transpose();
+    return 0.5 * (C + C.transpose());
+  }
+
+  // The map's POSITION and HEADING errors are inherited (map_error_correlated): this filter built
+  // the map from earlier poses, whose position and yaw errors the current one still carries —
+  // nothing in LIO observes them absolutely. That error is e = e_m + δ, e_m ~ N(0, P_m) the map's, δ what
   // accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
   // A = (P_δ⁻¹ + Λ)⁻¹ and the pose's P_t = P_m + A, so the position σ never falls below the map's
   // and grows like an odometry's. In the filter's information form that is a pose-block
   // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step −P_t g_eff
   // is δ's, −A g); across iterations g_eff(x) = g_eff(x̂) + Λ_eff d with d = x ⊟ x̂, g(x̂) = g(x) − Λ d.
-  // The attitude part of the map error stays independent (marginalise_independent): gravity
-  // does observe roll and pitch, so the attitude may become more certain than the map it was
-  // matched to, and an inherited model would then leave the attitude block of P_δ at zero and
-  // nothing to correct the attitude (it diverged on the clip).
+  // The TILT part of the map error (rotation about the horizontal axes of G) stays independent
+  // (marginalise_independent): gravity does observe roll and pitch, so the attitude may become
+  // more certain than the map it was matched to, and an inherited model would then leave the tilt
+  // block of P_δ at zero and nothing to correct the tilt (the whole attitude inherited diverged on
+  // the clip).
   void prepare_map_relative() {
     map_relative_ = false;
     if (!config_.map_error_common || !config_.map_error_correlated) return;
     const Eigen::LDLT<Matrix6> ldlt(P_gate_);
     if (ldlt.info() != Eigen::Success || !(P_gate_.diagonal().minCoeff() > 0.0)) return;
     P_prior_inv_ = ldlt.solve(Matrix6::Identity());
-    P_inherited_.setZero();
-    P_inherited_.template bottomRightCorner<3, 3>() =
-        map_pose_cov_.template bottomRightCorner<3, 3>();
-    // P_δ = P − P_m,pp clamped to PSD: P_m is a mean over planes built at different times.
+    // Split the map's error (G) into heading + position (inherited) and tilt (independent).
+    Matrix6 Pi_h = Matrix6::Identity(), Pi_t = Matrix6::Zero();
+    const Vec3d z = Vec3d::UnitZ();
+    Pi_h.template topLeftCorner<3, 3>() = z * z.transpose();
+    Pi_t.template topLeftCorner<3, 3>() = Mat3d::Identity() - z * z.transpose();
+    P_inherited_ = to_body(R_prior_, Pi_h * map_cov_G_ * Pi_h);
+    P_tilt_ = to_body(R_prior_, Pi_t * map_cov_G_ * Pi_t);
+    // P_δ = P − P_m clamped to PSD: P_m is a mean over planes built at different times.
     const Eigen::SelfAdjointEigenSolver<Matrix6> es(P_gate_ - P_inherited_);
     if (es.info() != Eigen::Success) return;
     P_delta_ = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
@@ -370,7 +381,9 @@ class LidarChannel {
   Mat3d R_prior_ = Mat3d::Identity();  // the prior pose
   Vec3d t_prior_ = Vec3d::Zero();
   Matrix6 P_prior_inv_ = Matrix6::Zero();  // map-relative position (map_error_correlated)
-  Matrix6 P_inherited_ = Matrix6::Zero();
+  Matrix6 P_inherited_ = Matrix6::Zero();  // heading + position part of P_m (body coordinates)
+  Matrix6 P_tilt_ = Matrix6::Zero();       // tilt part of P_m
+  Matrix6 map_cov_G_ = Matrix6::Zero();    // P_m over (δφ in G, δp)
   Matrix6 P_delta_ = Matrix6::Zero();
   bool map_relative_ = false;
   PointPlaneAssociationOptions options_;

@@ -62,9 +62,10 @@ struct LidarChannelConfig {
   /// term, Plane::pose_rotation_covariance), so a scan cannot pin the attitude below the
   /// map's own attitude uncertainty either. false: the common error is an offset only.
   bool map_error_rotation = true;
-  /// With map_error_common: the map's POSITION error is part of the current pose error (this
-  /// filter built the map), so a scan measures only what accumulated since and the position σ
-  /// never falls below the map's (LidarChannel::map_relative_position). false: independent of
+  /// With map_error_common: the map's POSITION and HEADING errors are part of the current pose
+  /// error (this filter built the map), so a scan measures only what accumulated since and their
+  /// σ never falls below the map's (LidarChannel::map_relative_position); its tilt stays
+  /// independent (gravity observes it). false: independent of
   /// the pose prior, bounded by Woodbury (right for a map made by someone else; for a self-built
   /// map it counts the same error twice and σ shrinks frame after frame).
   bool map_error_correlated = true;
