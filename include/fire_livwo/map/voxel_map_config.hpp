@@ -2,10 +2,10 @@
 /// @file Configuration of the VoxelMap, with units in the key names and a validation function.
 ///
 /// Defaults follow the paper (§V-A: root voxel 0.5 m) and FAST-LIVO2's avia.yaml / VoxelMap
-/// (max_layer 2, 5 points to initialise a root node, refit every 5 points, freeze at 50,
-/// λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved every 8 m), with a planarity test
-/// relative to the sensor noise and more points at finer layers (ours, measured in
-/// tests/map/test_planarity_rates.cpp); see docs/map.md.
+/// (refit every 5 points, freeze at 50, λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved
+/// every 8 m), with a planarity test relative to the sensor noise, more points per fit (6 at the
+/// root instead of 5, doubling per layer) and one split layer instead of two (ours: the rates
+/// are measured in tests/map/test_planarity_rates.cpp); see docs/map.md.
 
 #include <algorithm>
 #include <cmath>
@@ -19,16 +19,21 @@ namespace fire_livwo {
 struct VoxelMapConfig {
   /// Edge of a root voxel (m). Octree layer l has nodes of edge voxel_size_m / 2^l.
   double voxel_size_m = 0.5;
-  /// Deepest octree layer (0 = root only). 2 gives 0.5 / 0.25 / 0.125 m nodes.
-  int max_layer = 2;
+  /// Deepest octree layer (0 = root only). 1 gives 0.5 / 0.25 m nodes (VoxelMap / FAST-LIVO2: 2,
+  /// down to 0.125 m). Under 2 cm range noise a 0.125 m node cannot tell a plane from a random
+  /// cloud at any point count (a plane facing the sensor is a 2 cm slab in a 12.5 cm node; at
+  /// 21 points 1 % of clouds but only 63 % of planes pass, tests/map/test_planarity_rates.cpp).
+  int max_layer = 1;
   /// A root node (layer 0) is first fitted (plane test, split) when it holds more than this many
   /// points; a node of layer l needs more than min_points_to_fit · fit_points_growth_per_layer^l
-  /// (rounded down): see min_points_to_fit_at().
-  int min_points_to_fit = 5;
+  /// (rounded down): see min_points_to_fit_at(). Default 6 (VoxelMap: 5): a random cloud's λ0
+  /// falls below the noise bound with a probability that shrinks like ε^((N−3)/2), so the 7th
+  /// point takes the smoke clouds that pass at the root from 3.7 % to 1.2 %.
+  int min_points_to_fit = 6;
   /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
-  /// VoxelMap). Default 2 gives 5 / 10 / 20 at 0.5 / 0.25 / 0.125 m: a 0.125 m node fitted from 6
-  /// random points passes the planarity test 55 % of the time, from 21 points 2 %
-  /// (tests/map/test_planarity_rates.cpp).
+  /// VoxelMap). Default 2 gives 6 / 12 at 0.5 / 0.25 m, i.e. fits from 7 / 13 points: ≤ 1.5 % of
+  /// smoke clouds against ≥ 99 % of planes at both layers; 0.25 m nodes fitted from 6 points
+  /// pass 20 % of the clouds (tests/map/test_planarity_rates.cpp).
   double fit_points_growth_per_layer = 2.0;
   /// A fitted node is refitted after this many new points (incremental refit).
   int refit_every_points = 5;
