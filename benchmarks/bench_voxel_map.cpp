@@ -95,11 +95,17 @@ void BM_KdTreeBuild(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
-// The map's planarity rules: 0 = the defaults; 1 = VoxelMap's (absolute λ0 test only, the same
-// fit count at every layer), to separate the cost of the code from that of the map it builds
-// (fewer, surer planes mean more neighbour fallbacks and misses).
+// The map's planarity rules: 0 = the defaults; 1 = VoxelMap's (absolute λ0 test only, 5 points
+// to fit at every layer, layers down to 0.125 m); 2 = the defaults before the rates test
+// (noise-relative test, 5 / 10 / 20 points, layers down to 0.125 m). The same query code runs on
+// the three maps, which separates the cost of the code from that of the map it builds (fewer,
+// surer planes mean more neighbour fallbacks and misses; split voxels mean more nodes visited).
 fl::VoxelMapConfig query_config(int64_t rules) {
   fl::VoxelMapConfig c;
+  if (rules == 1 || rules == 2) {
+    c.max_layer = 2;
+    c.min_points_to_fit = 5;
+  }
   if (rules == 1) {
     c.planarity_noise_k = 0.0;
     c.fit_points_growth_per_layer = 1.0;
@@ -112,11 +118,13 @@ void BM_VoxelMapQuery(benchmark::State& state) {
   fl::VoxelMap map(query_config(state.range(1)));
   map.insert(d.points);
   const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.01 * 0.01;
-  std::size_t found = 0, done = 0;
+  std::size_t found = 0, neighbor = 0, done = 0;
   for (auto _ : state) {
     for (const auto& q : d.queries) {
       fl::PlaneMatch m;
-      found += map.find_plane(q, cov, m) ? 1 : 0;
+      const bool ok = map.find_plane(q, cov, m);
+      found += ok ? 1 : 0;
+      neighbor += ok && m.from_neighbor ? 1 : 0;
       benchmark::DoNotOptimize(m.distance_m);
     }
     done += d.queries.size();
@@ -124,6 +132,11 @@ void BM_VoxelMapQuery(benchmark::State& state) {
   state.counters["s_per_query"] = benchmark::Counter(
       static_cast<double>(done), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["found_ratio"] = static_cast<double>(found) / static_cast<double>(done);
+  // Queries answered from a neighbour voxel (the home voxel had no gated plane).
+  state.counters["neighbor_ratio"] = static_cast<double>(neighbor) / static_cast<double>(done);
+  const fl::VoxelMapStats st = map.stats();
+  state.counters["nodes"] = static_cast<double>(st.nodes);
+  state.counters["planes"] = static_cast<double>(st.planes);
   state.SetItemsProcessed(static_cast<int64_t>(done));
 }
 
@@ -172,6 +185,9 @@ BENCHMARK(BM_VoxelMapQuery)
     ->Args({10000, 1})
     ->Args({100000, 1})
     ->Args({1000000, 1})
+    ->Args({10000, 2})
+    ->Args({100000, 2})
+    ->Args({1000000, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KdTree5NNPlaneFit)
     ->Arg(10000)

@@ -32,7 +32,7 @@ struct VoxelMapConfig {
   int min_points_to_fit = 6;
   /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
   /// VoxelMap). Default 2 gives 6 / 12 at 0.5 / 0.25 m, i.e. fits from 7 / 13 points: ≤ 1.5 % of
-  /// smoke clouds against ≥ 99 % of planes at both layers; 0.25 m nodes fitted from 6 points
+  /// smoke clouds against ≥ 98.8 % of planes at both layers; 0.25 m nodes fitted from 6 points
   /// pass 20 % of the clouds (tests/map/test_planarity_rates.cpp).
   double fit_points_growth_per_layer = 2.0;
   /// A fitted node is refitted after this many new points (incremental refit).
