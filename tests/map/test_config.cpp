@@ -21,10 +21,10 @@ TEST(Config, DefaultsAreValidAndFollowThePaper) {
   EXPECT_NO_THROW(validate(c));
   EXPECT_DOUBLE_EQ(c.voxel_size_m, 0.5);  // paper §V-A
   EXPECT_EQ(c.max_layer, 1);  // 0.5 / 0.25 m nodes (tests/map/test_planarity_rates)
-  // Fit thresholds 6 / 12 points at 0.5 / 0.25 m (tests/map/test_planarity_rates).
-  EXPECT_EQ(c.min_points_to_fit_at(0), 6);
+  // Fit thresholds 5 / 12 points at 0.5 / 0.25 m (tests/map/test_planarity_rates).
+  EXPECT_EQ(c.min_points_to_fit_at(0), 5);
   EXPECT_EQ(c.min_points_to_fit_at(1), 12);
-  EXPECT_EQ(c.min_points_to_fit_at(2), 24);
+  EXPECT_EQ(c.min_points_to_fit_at(2), 31);
   EXPECT_EQ(c.min_points_to_fit_at(8), c.max_points_per_node - 1);  // capped: every layer fits
   EXPECT_DOUBLE_EQ(c.planarity_noise_k, 3.0);
   EXPECT_NO_THROW(LidarNoiseModel{}.validate());

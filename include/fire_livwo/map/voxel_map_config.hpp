@@ -3,9 +3,9 @@
 ///
 /// Defaults follow the paper (§V-A: root voxel 0.5 m) and FAST-LIVO2's avia.yaml / VoxelMap
 /// (refit every 5 points, freeze at 50, λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved
-/// every 8 m), with a planarity test relative to the sensor noise, more points per fit (6 at the
-/// root instead of 5, doubling per layer) and one split layer instead of two (ours: the rates
-/// are measured in tests/map/test_planarity_rates.cpp); see docs/map.md.
+/// every 8 m, 5 points to fit a root node), with a planarity test relative to the sensor noise,
+/// more points at the finer layer (12 instead of 5) and one split layer instead of two (ours: the
+/// rates are measured in tests/map/test_planarity_rates.cpp); see docs/map.md.
 
 #include <algorithm>
 #include <cmath>
@@ -26,15 +26,17 @@ struct VoxelMapConfig {
   int max_layer = 1;
   /// A root node (layer 0) is first fitted (plane test, split) when it holds more than this many
   /// points; a node of layer l needs more than min_points_to_fit · fit_points_growth_per_layer^l
-  /// (rounded down): see min_points_to_fit_at(). Default 6 (VoxelMap: 5): a random cloud's λ0
-  /// falls below the noise bound with a probability that shrinks like ε^((N−3)/2), so the 7th
-  /// point takes the smoke clouds that pass at the root from 3.7 % to 1.2 %.
-  int min_points_to_fit = 6;
+  /// (rounded down): see min_points_to_fit_at(). 5 as VoxelMap: one scan downsampled on a 0.2 m
+  /// grid gives a 0.5 m wall voxel ≈ 6 points, and 7 points left the LIO's first map without
+  /// planes (tests/fusion/test_lio_synthetic: 0 of 29 frames matched). At 6 points 3.7 % of smoke
+  /// clouds pass (7 points: 1.2 %); a refit at 11 points drops them.
+  int min_points_to_fit = 5;
   /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
-  /// VoxelMap). Default 2 gives 6 / 12 at 0.5 / 0.25 m, i.e. fits from 7 / 13 points: ≤ 1.5 % of
-  /// smoke clouds against ≥ 98.8 % of planes at both layers; 0.25 m nodes fitted from 6 points
-  /// pass 20 % of the clouds (tests/map/test_planarity_rates.cpp).
-  double fit_points_growth_per_layer = 2.0;
+  /// VoxelMap). Default 2.5 gives 5 / 12 at 0.5 / 0.25 m, i.e. fits from 6 / 13 points: 3.7 % /
+  /// 0.8 % of smoke clouds against 98.7 % / 98.8 % of planes; 0.25 m nodes fitted from 11 points
+  /// keep only 97.4 % of planes, from 6 points they pass 20 % of the clouds
+  /// (tests/map/test_planarity_rates.cpp).
+  double fit_points_growth_per_layer = 2.5;
   /// A fitted node is refitted after this many new points (incremental refit).
   int refit_every_points = 5;
   /// A node freezes (stops accepting points, plane fixed) when it holds this many points.
