@@ -23,9 +23,9 @@
 // λ0/λ1 ≈ 0.3 for the plane itself, the shape a random 21-point cloud has, so no test tells them
 // apart (measured below); the default octree stops at 0.25 m (max_layer 1).
 //
-// Measured (seeds below, 10 000 nodes each): root 0.5 m / 6 points: see the test output
-// (≈ 3.7 %, 98.7 %); 0.25 m / 13 points: smoke 0.8 %, planes 98.8 %. The absolute test of
-// VoxelMap alone (λ0 < 0.0025 m², with our λ1 conditions) accepts 13.5 % at 0.25 m.
+// Measured (seeds below, 10 000 nodes each): root 0.5 m / 6 points: smoke 3.8 %, planes 98.6 %;
+// 0.25 m / 13 points: smoke 0.8 %, planes 98.8 %. The absolute test of VoxelMap alone
+// (λ0 < 0.0025 m², with our λ1 conditions) accepts 30.2 % / 13.5 % of the same clouds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -128,7 +128,7 @@ TEST_F(PlanarityRates, TargetAtEveryLayerOfTheDefaultOctree) {
   for (int layer = 0; layer <= cfg_.max_layer; ++layer) {
     const auto seed = static_cast<unsigned>(11 + layer);
     const Rates r = measure(ours_, leaf_at(layer), points_at(layer), kTrials, seed);
-    // ≈ 3 %: the root, at VoxelMap's 6 points, measures 3.7 %.
+    // ≈ 3 %: the root, at VoxelMap's 6 points, measures 3.8 %.
     EXPECT_LE(r.random, layer == 0 ? 0.04 : 0.03) << "layer " << layer;
     EXPECT_GE(r.plane, 0.98) << "layer " << layer;
     const Rates a = measure(absolute_, leaf_at(layer), points_at(layer), kTrials, seed);
@@ -163,8 +163,8 @@ TEST_F(PlanarityRates, FarNodesDegradeGracefully) {
   far.smoke_max_m = 40.0;
   far.plane_max_m = 40.0;
   const Rates root = measure(ours_, leaf_at(0), points_at(0), kTrials, 31, far);
-  EXPECT_LT(root.random, 0.16);  // see the output (7 points: 6.6 %)
-  EXPECT_GT(root.plane, 0.92);
+  EXPECT_LT(root.random, 0.16);  // measured 12.9 % (7 points: 6.6 %)
+  EXPECT_GT(root.plane, 0.92);   // measured 94.2 %
   const Rates half = measure(ours_, leaf_at(1), points_at(1), kTrials, 32, far);
   EXPECT_LT(half.random, 0.08);  // measured 5.3 %
   EXPECT_GT(half.plane, 0.83);   // measured 86.0 %: far 0.25 m patches have λ1 < 4× the noise

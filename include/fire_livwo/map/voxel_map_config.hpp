@@ -28,12 +28,12 @@ struct VoxelMapConfig {
   /// points; a node of layer l needs more than min_points_to_fit · fit_points_growth_per_layer^l
   /// (rounded down): see min_points_to_fit_at(). 5 as VoxelMap: one scan downsampled on a 0.2 m
   /// grid gives a 0.5 m wall voxel ≈ 6 points, and 7 points left the LIO's first map without
-  /// planes (tests/fusion/test_lio_synthetic: 0 of 29 frames matched). At 6 points 3.7 % of smoke
+  /// planes (tests/fusion/test_lio_synthetic: 0 of 29 frames matched). At 6 points 3.8 % of smoke
   /// clouds pass (7 points: 1.2 %); a refit at 11 points drops them.
   int min_points_to_fit = 5;
   /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
-  /// VoxelMap). Default 2.5 gives 5 / 12 at 0.5 / 0.25 m, i.e. fits from 6 / 13 points: 3.7 % /
-  /// 0.8 % of smoke clouds against 98.7 % / 98.8 % of planes; 0.25 m nodes fitted from 11 points
+  /// VoxelMap). Default 2.5 gives 5 / 12 at 0.5 / 0.25 m, i.e. fits from 6 / 13 points: 3.8 % /
+  /// 0.8 % of smoke clouds against 98.6 % / 98.8 % of planes; 0.25 m nodes fitted from 11 points
   /// keep only 97.4 % of planes, from 6 points they pass 20 % of the clouds
   /// (tests/map/test_planarity_rates.cpp).
   double fit_points_growth_per_layer = 2.5;
