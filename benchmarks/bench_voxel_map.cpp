@@ -105,6 +105,7 @@ fl::VoxelMapConfig query_config(int64_t rules) {
   if (rules == 1 || rules == 2) {
     c.max_layer = 2;
     c.min_points_to_fit = 5;
+    c.fit_points_growth_per_layer = 2.0;
   }
   if (rules == 1) {
     c.planarity_noise_k = 0.0;
