@@ -2,10 +2,10 @@
 /// @file Configuration of the VoxelMap, with units in the key names and a validation function.
 ///
 /// Defaults follow the paper (§V-A: root voxel 0.5 m) and FAST-LIVO2's avia.yaml / VoxelMap
-/// (max_layer 2, 5 points to initialise a root node, refit every 5 points, freeze at 50,
-/// λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved every 8 m), with a planarity test
-/// relative to the sensor noise and more points at finer layers (ours, measured in
-/// tests/map/test_planarity_rates.cpp); see docs/map.md.
+/// (refit every 5 points, freeze at 50, λ0 < 0.0025 m², 3σ gate, local map of ±100 voxels moved
+/// every 8 m, 5 points to fit a root node), with a planarity test relative to the sensor noise,
+/// more points at the finer layer (12 instead of 5) and one split layer instead of two (ours: the
+/// rates are measured in tests/map/test_planarity_rates.cpp); see docs/map.md.
 
 #include <algorithm>
 #include <cmath>
@@ -19,17 +19,24 @@ namespace fire_livwo {
 struct VoxelMapConfig {
   /// Edge of a root voxel (m). Octree layer l has nodes of edge voxel_size_m / 2^l.
   double voxel_size_m = 0.5;
-  /// Deepest octree layer (0 = root only). 2 gives 0.5 / 0.25 / 0.125 m nodes.
-  int max_layer = 2;
+  /// Deepest octree layer (0 = root only). 1 gives 0.5 / 0.25 m nodes (VoxelMap / FAST-LIVO2: 2,
+  /// down to 0.125 m). Under 2 cm range noise a 0.125 m node cannot tell a plane from a random
+  /// cloud at any point count (a plane facing the sensor is a 2 cm slab in a 12.5 cm node; at
+  /// 21 points 1 % of clouds but only 63 % of planes pass, tests/map/test_planarity_rates.cpp).
+  int max_layer = 1;
   /// A root node (layer 0) is first fitted (plane test, split) when it holds more than this many
   /// points; a node of layer l needs more than min_points_to_fit · fit_points_growth_per_layer^l
-  /// (rounded down): see min_points_to_fit_at().
+  /// (rounded down): see min_points_to_fit_at(). 5 as VoxelMap: one scan downsampled on a 0.2 m
+  /// grid gives a 0.5 m wall voxel ≈ 6 points, and 7 points left the LIO's first map without
+  /// planes (tests/fusion/test_lio_synthetic: 0 of 29 frames matched). At 6 points 3.8 % of smoke
+  /// clouds pass (7 points: 1.2 %); a refit at 11 points drops them.
   int min_points_to_fit = 5;
   /// Growth of the fit threshold per octree layer (≥ 1; 1 = the same count at every layer, as
-  /// VoxelMap). Default 2 gives 5 / 10 / 20 at 0.5 / 0.25 / 0.125 m: a 0.125 m node fitted from 6
-  /// random points passes the planarity test 55 % of the time, from 21 points 2 %
+  /// VoxelMap). Default 2.5 gives 5 / 12 at 0.5 / 0.25 m, i.e. fits from 6 / 13 points: 3.8 % /
+  /// 0.8 % of smoke clouds against 98.6 % / 98.8 % of planes; 0.25 m nodes fitted from 11 points
+  /// keep only 97.4 % of planes, from 6 points they pass 20 % of the clouds
   /// (tests/map/test_planarity_rates.cpp).
-  double fit_points_growth_per_layer = 2.0;
+  double fit_points_growth_per_layer = 2.5;
   /// A fitted node is refitted after this many new points (incremental refit).
   int refit_every_points = 5;
   /// A node freezes (stops accepting points, plane fixed) when it holds this many points.
