@@ -271,8 +271,8 @@ class LidarChannel {
 
   // The map's POSITION and HEADING errors are inherited (map_error_correlated): this filter built
   // the map from earlier poses, whose position and yaw errors the current one still carries —
-  // nothing in LIO observes them absolutely. That error is e = e_m + δ, e_m ~ N(0, P_m) the map's, δ what
-  // accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
+  // nothing in LIO observes them absolutely. That error is e = e_m + δ, e_m ~ N(0, P_m) the
+  // map's, δ what accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
   // A = (P_δ⁻¹ + Λ)⁻¹ and the pose's P_t = P_m + A, so the position σ never falls below the map's
   // and grows like an odometry's. In the filter's information form that is a pose-block
   // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step −P_t g_eff
