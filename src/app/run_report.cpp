@@ -205,7 +205,8 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
   std::ofstream csv(path);
   csv << "t,s_m,status,reason,tracking,mode,err_x_m,err_y_m,err_z_m,err_m,sigma_x_m,sigma_y_m,"
          "sigma_z_m,sigma_max_m,nees_p,att_err_x_mrad,att_err_y_mrad,att_err_z_mrad,"
-         "att_sigma_x_mrad,att_sigma_y_mrad,att_sigma_z_mrad,o_g,s_p,s_r,d_g,dropped_dirs,weak_rx,weak_ry,weak_rz,"
+         "att_sigma_x_mrad,att_sigma_y_mrad,att_sigma_z_mrad,o_g,s_p,s_r,d_g,dropped_dirs,"
+         "weak_rx,weak_ry,weak_rz,"
          "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,"
          "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
          "iterations,converged,map_written,propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,"

@@ -275,8 +275,9 @@ class LidarChannel {
   // map's, δ what accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
   // A = (P_δ⁻¹ + Λ)⁻¹ and the pose's P_t = P_m + A, so the position σ never falls below the map's
   // and grows like an odometry's. In the filter's information form that is a pose-block
-  // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step −P_t g_eff
-  // is δ's, −A g); across iterations g_eff(x) = g_eff(x̂) + Λ_eff d with d = x ⊟ x̂, g(x̂) = g(x) − Λ d.
+  // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step
+  // −P_t g_eff is δ's, −A g); across iterations g_eff(x) = g_eff(x̂) + Λ_eff d with d = x ⊟ x̂ and
+  // g(x̂) = g(x) − Λ d.
   // The TILT part of the map error (rotation about the horizontal axes of G) stays independent
   // (marginalise_independent): gravity does observe roll and pitch, so the attitude may become
   // more certain than the map it was matched to, and an inherited model would then leave the tilt
