@@ -45,8 +45,8 @@ struct RunOptions {
   int max_points = 0;
   double min_intensity = 0.0;
   bool plain_update = false;  // degeneracy-aware update off (the plain update, for comparison)
-  bool map_error_independent = false;  // the map's pose term as independent per-point noise
-  bool map_error_offset_only = false;  // the common map error without its rotation
+  bool map_error_independent = false;   // the map's pose term as independent per-point noise
+  bool map_error_offset_only = false;   // the common map error without its rotation
   bool map_error_uncorrelated = false;  // the map's position error independent of the prior
 };
 

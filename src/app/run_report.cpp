@@ -223,12 +223,12 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
         r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees,
         1e3 * r.att_err.x(), 1e3 * r.att_err.y(), 1e3 * r.att_err.z(), 1e3 * r.att_sigma.x(),
-        1e3 * r.att_sigma.y(), 1e3 * r.att_sigma.z(), r.o_g, r.s_p,
-        r.s_r, r.d_g, r.dropped, r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5),
-        r.lambda(0), r.lambda(1), r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m,
-        r.info_weak, r.valid, r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale,
-        r.iterations, r.converged, r.map_written, r.timing.propagate_ms, r.timing.prepare_ms,
-        r.timing.detect_ms, r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
+        1e3 * r.att_sigma.y(), 1e3 * r.att_sigma.z(), r.o_g, r.s_p, r.s_r, r.d_g, r.dropped,
+        r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5), r.lambda(0), r.lambda(1),
+        r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m, r.info_weak, r.valid,
+        r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
+        r.converged, r.map_written, r.timing.propagate_ms, r.timing.prepare_ms, r.timing.detect_ms,
+        r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
   }
   if (!csv) throw CommandError("writing " + path + " failed");

@@ -111,9 +111,9 @@ TEST(OdometryHealth, PositionNeesOnTheClip) {
   const double frac = static_cast<double>(within) / static_cast<double>(n);
   std::printf("clip NEES: mean %.2f over %zu frames, error within 3 sigma on %.1f %%\n", mean, n,
               100.0 * frac);
-  EXPECT_LT(mean, 3.0);    // not overconfident on average ...
-  EXPECT_GT(frac, 0.9);    // ... nor on most frames
-  EXPECT_GT(mean, 0.05);   // and not uselessly inflated (σ < 4.5× the error RMS)
+  EXPECT_LT(mean, 3.0);   // not overconfident on average ...
+  EXPECT_GT(frac, 0.9);   // ... nor on most frames
+  EXPECT_GT(mean, 0.05);  // and not uselessly inflated (σ < 4.5× the error RMS)
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ TEST(Config, DefaultsAreValidAndFollowThePaper) {
   const VoxelMapConfig c;
   EXPECT_NO_THROW(validate(c));
   EXPECT_DOUBLE_EQ(c.voxel_size_m, 0.5);  // paper §V-A
-  EXPECT_EQ(c.max_layer, 1);  // 0.5 / 0.25 m nodes (tests/map/test_planarity_rates)
+  EXPECT_EQ(c.max_layer, 1);              // 0.5 / 0.25 m nodes (tests/map/test_planarity_rates)
   // Fit thresholds 5 / 12 points at 0.5 / 0.25 m (tests/map/test_planarity_rates).
   EXPECT_EQ(c.min_points_to_fit_at(0), 5);
   EXPECT_EQ(c.min_points_to_fit_at(1), 12);

@@ -206,12 +206,15 @@ TEST(PlanePoseCovariance, PlaneCarriesTheRigidErrorOfItsScan) {
   // 20 000 draws: sample covariances within ≈ 2 % of the largest σ² (tolerance 5 %).
   const double tol = 0.05 * scale * scale;
   EXPECT_LT((pl.pose_rotation_covariance - S.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
-      << pl.pose_rotation_covariance << "\nvs\n" << S.topLeftCorner<3, 3>();
-  EXPECT_LT(
-      (pl.pose_rotation_position_covariance - S.topRightCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
-      << pl.pose_rotation_position_covariance << "\nvs\n" << S.topRightCorner<3, 3>();
+      << pl.pose_rotation_covariance << "\nvs\n"
+      << S.topLeftCorner<3, 3>();
+  EXPECT_LT((pl.pose_rotation_position_covariance - S.topRightCorner<3, 3>()).cwiseAbs().maxCoeff(),
+            tol)
+      << pl.pose_rotation_position_covariance << "\nvs\n"
+      << S.topRightCorner<3, 3>();
   EXPECT_LT((pl.pose_covariance - S.bottomRightCorner<3, 3>()).cwiseAbs().maxCoeff(), tol)
-      << pl.pose_covariance << "\nvs\n" << S.bottomRightCorner<3, 3>();
+      << pl.pose_covariance << "\nvs\n"
+      << S.bottomRightCorner<3, 3>();
   // Exactly: Σ_φφ = R Σ_θθ Rᵀ.
   EXPECT_TRUE(pl.pose_rotation_covariance.isApprox(
       pose.R_G_I * pose.cov_pose.topLeftCorner<3, 3>() * pose.R_G_I.transpose(), 1e-9));

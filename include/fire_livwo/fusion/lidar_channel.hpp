@@ -363,13 +363,11 @@ class LidarChannel {
       if (!associate_point_to_plane(*map_, p_I[i], cov_I[i], R, t, P_gate_, options_, out)) {
         continue;
       }
-      assoc_.push_back(Association{p_I[i], out.normal_G, out.center_G,
-                                   p_I[i].cross(R.transpose() * out.normal_G),
-                                   out.match.plane_covariance.template topLeftCorner<3, 3>(),
-                                   out.match.plane_pose_covariance,
-                                   out.match.plane_pose_rotation_covariance,
-                                   out.match.plane_pose_rotation_position_covariance,
-                                   1.0 / out.sigma_m});
+      assoc_.push_back(Association{
+          p_I[i], out.normal_G, out.center_G, p_I[i].cross(R.transpose() * out.normal_G),
+          out.match.plane_covariance.template topLeftCorner<3, 3>(),
+          out.match.plane_pose_covariance, out.match.plane_pose_rotation_covariance,
+          out.match.plane_pose_rotation_position_covariance, 1.0 / out.sigma_m});
     }
   }
 
@@ -378,7 +376,7 @@ class LidarChannel {
   LidarPreprocessor pre_;
   LidarPointCounts counts_;
   const VoxelMap* map_ = nullptr;
-  Matrix6 P_gate_ = Matrix6::Zero();  // the prior pose covariance of the frame
+  Matrix6 P_gate_ = Matrix6::Zero();   // the prior pose covariance of the frame
   Mat3d R_prior_ = Mat3d::Identity();  // the prior pose
   Vec3d t_prior_ = Vec3d::Zero();
   Matrix6 P_prior_inv_ = Matrix6::Zero();  // map-relative position (map_error_correlated)
