@@ -4,3 +4,5 @@ fire_livwo_add_test(test_point_to_plane_factor SOURCES test_point_to_plane_facto
                     LIBS fire_livwo::factors fire_livwo::testing)
 fire_livwo_add_test(test_doppler_factor SOURCES test_doppler_factor.cpp
                     LIBS fire_livwo::factors fire_livwo::testing)
+fire_livwo_add_test(test_wheel_factor SOURCES test_wheel_factor.cpp
+                    LIBS fire_livwo::factors fire_livwo::testing)

@@ -103,4 +103,24 @@ class PoseTrack {
   std::vector<TrackKnot> knots_;
 };
 
+/// The motion between a measurement's own stamp t and the frame end t_e on a track, for factors
+/// evaluated at the frame-end iterate x (Doppler, eq. (8); wheel, eq. (12)):
+///   R_G_I(t) = x.R_G_I · ΔR,   v_G(t) = x.v_G + Δv,   ω̂(t) = ω_m − x.b_g.
+/// The identity motion (the defaults) is a measurement at t_e.
+struct StampMotion {
+  Mat3d dR = Mat3d::Identity();   ///< ΔR = R_track(t_e)ᵀ R_track(t)
+  Vec3d dv_G = Vec3d::Zero();     ///< Δv = v_track(t) − v_track(t_e) [m/s]
+  Vec3d omega_m = Vec3d::Zero();  ///< measured (bias-uncorrected) body rate at t [rad/s]
+};
+
+/// The StampMotion of stamp t against the frame end t_e on `track` (non-empty).
+inline StampMotion stamp_motion(const PoseTrack& track, double t, double t_e) {
+  StampMotion out;
+  const std::size_t k = track.segment(t);
+  out.dR = track.pose_at(t_e).R.transpose() * track.pose_in_segment(k, t).R;
+  out.dv_G = track.velocity_at(t) - track.velocity_at(t_e);
+  out.omega_m = track.knots()[k].omega_I + track.knots()[k].b_g;
+  return out;
+}
+
 }  // namespace fire_livwo

@@ -47,20 +47,11 @@ struct R_I_R : Component<SO3Manifold> {
 }  // namespace nav
 
 /// Motion between the radar stamp t and the frame end t_e, from the pose track.
-struct DopplerTiming {
-  Mat3d dR = Mat3d::Identity();   ///< ΔR = R_track(t_e)ᵀ R_track(t)
-  Vec3d dv_G = Vec3d::Zero();     ///< Δv = v_track(t) − v_track(t_e) [m/s]
-  Vec3d omega_m = Vec3d::Zero();  ///< measured (bias-uncorrected) body rate at t [rad/s]
-};
+using DopplerTiming = StampMotion;
 
 /// The timing of a radar stamp t against the frame end t_e on `track` (non-empty).
 inline DopplerTiming doppler_timing(const PoseTrack& track, double t, double t_e) {
-  DopplerTiming out;
-  const std::size_t k = track.segment(t);
-  out.dR = track.pose_at(t_e).R.transpose() * track.pose_in_segment(k, t).R;
-  out.dv_G = track.velocity_at(t) - track.velocity_at(t_e);
-  out.omega_m = track.knots()[k].omega_I + track.knots()[k].b_g;
-  return out;
+  return stamp_motion(track, t, t_e);
 }
 
 /// One static radar point's Doppler measurement and the radar's mounting.
