@@ -18,6 +18,7 @@
 
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #include <fire_livwo/fusion/lio_odometry.hpp>
+#include <fire_livwo/fusion/liw_odometry.hpp>
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/io/tum_io.hpp>
 #include <fire_livwo/map/pcd_io.hpp>
@@ -48,6 +49,7 @@ struct RunOptions {
   bool map_error_independent = false;   // the map's pose term as independent per-point noise
   bool map_error_offset_only = false;   // the common map error without its rotation
   bool map_error_uncorrelated = false;  // the map's position error independent of the prior
+  bool wheel_fixed_calibration = false;  // wheel lever arm and scale held at the calibration
 };
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
@@ -99,26 +101,25 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw CommandError(std::string("--") + e.what(), 2);
   }
-  if (c.policy.mode != FusionMode::kLio) {
-    throw CommandError("--mode " + o.mode + " is not available yet (modes: lio)", 2);
+  const FusionMode m = c.policy.mode;
+  if (m != FusionMode::kLio && m != FusionMode::kLivw && m != FusionMode::kAdaptive) {
+    throw CommandError("--mode " + o.mode +
+                           " is not available yet (modes: lio, livw, full = LiDAR + wheel with "
+                           "the wheel switched on by D_G until radar and camera arrive)",
+                       2);
   }
+  c.wheel.sigma_forward_mps = cal.noise.wheel_speed_mps;
+  c.wheel.sigma_yaw_rate_radps = cal.noise.wheel_yaw_rate_radps;
+  c.wheel.estimate_calibration = !o.wheel_fixed_calibration;
   c.validate();
   return c;
 }
 
-void run(const RunOptions& o) {
-  if (o.scenario.empty() == o.bag.empty()) {
-    throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
-  }
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) {
-    throw CommandError("cannot create --out folder " + o.out + ": " + ec.message(), 2);
-  }
-  RunSource source = RunSource::open(o.scenario, o.bag, o.calib);
-  const LioConfig config = odometry_config_for(source.calibration, o);
-  const Calibration& cal = source.calibration;
-  LioOdometry odometry(config, Pose{cal.T_I_L.linear(), cal.T_I_L.translation()});
+/// True when the mode reads the wheel encoders.
+bool uses_wheel(const std::string& mode) { return mode == "livw" || mode == "full"; }
+
+template <class Odo>
+void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const RunOptions& o) {
   const GroundTruth& gt = source.truth;
   if (gt.available()) {
     odometry.set_initial_pose(
@@ -174,6 +175,37 @@ void run(const RunOptions& o) {
   recorder.print(o.mode, source.description, o.out, source.simulated(), wall_s);
 }
 
+void run(const RunOptions& o) {
+  if (o.scenario.empty() == o.bag.empty()) {
+    throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
+  }
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || !fs::is_directory(o.out)) {
+    throw CommandError("cannot create --out folder " + o.out + ": " + ec.message(), 2);
+  }
+  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, uses_wheel(o.mode));
+  const LioConfig config = odometry_config_for(source.calibration, o);
+  const Calibration& cal = source.calibration;
+  const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
+  if (uses_wheel(o.mode)) {
+    LiwOdometry odometry(config, T_I_L, WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});
+    run_with(odometry, config, source, o);
+    const WheelChannelStats& ws = odometry.wheel_stats();
+    if (ws.frames_with_twist == 0) {
+      std::fprintf(stderr, "warning: --mode %s read no wheel twist (topic %s): ran as LIO\n",
+                   o.mode.c_str(), BagTopics{}.wheel.c_str());
+    }
+    std::printf("wheel           %zu frames with a twist (%zu interpolated, %zu at own stamp), "
+                "%zu gated, %zu stale, %zu non-finite\n",
+                ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale,
+                ws.non_finite);
+  } else {
+    LioOdometry odometry(config, T_I_L);
+    run_with(odometry, config, source, o);
+  }
+}
+
 void add_run(CLI::App& sub) {
   auto o = std::make_shared<RunOptions>();
   sub.add_option("--scenario", o->scenario,
@@ -183,7 +215,8 @@ void add_run(CLI::App& sub) {
                  "bag written by `fire_livwo sim` (ground truth read from its folder)");
   sub.add_option("--calib", o->calib,
                  "calibration YAML (default: calibration.yaml beside the bag)");
-  sub.add_option("--mode", o->mode, "fusion mode: lio (more modes follow)");
+  sub.add_option("--mode", o->mode,
+                 "fusion mode: lio, livw (LiDAR + wheel), full (wheel on while D_G = 1)");
   sub.add_option("--out", o->out, "output folder")->required();
   sub.add_option("--max-time", o->max_time_s, "stop after this much data [s]")
       ->check(CLI::PositiveNumber);
@@ -212,6 +245,8 @@ void add_run(CLI::App& sub) {
                "the map's common error without its rotation (an offset only)");
   sub.add_flag("--map-error-uncorrelated", o->map_error_uncorrelated,
                "the map's position error independent of the pose prior (Woodbury bound)");
+  sub.add_flag("--wheel-fixed-calibration", o->wheel_fixed_calibration,
+               "wheel lever arm and scale held at the calibration (not estimated online)");
   sub.callback([o] { run(*o); });
 }
 

@@ -54,7 +54,11 @@ void RunRecorder::fail(double t, const std::string& why) {
   failure_t_ = t;
 }
 
-void RunRecorder::record(const LioFrameResult& r) {
+template <class State>
+void RunRecorder::record(const OdometryFrameResult<State>& r) {
+  static_assert(State::template offset<nav::p_G_I>() == NavState::offset<nav::p_G_I>() &&
+                    State::template offset<nav::R_G_I>() == NavState::offset<nav::R_G_I>(),
+                "the navigation components come first in every odometry state");
   ++frames_;
   lio_ms_total_ += r.timing.total_ms;
   imu_rejected_ += static_cast<std::size_t>(r.imu_rejected);
@@ -105,7 +109,7 @@ void RunRecorder::record(const LioFrameResult& r) {
   row.tracking = to_string(r.tracking);
   row.mode = to_string(r.decision.mode);
   const Eigen::Matrix3d P_pp =
-      r.covariance.block<3, 3>(NavState::offset<nav::p_G_I>(), NavState::offset<nav::p_G_I>());
+      r.covariance.template block<3, 3>(NavState::offset<nav::p_G_I>(), NavState::offset<nav::p_G_I>());
   row.sigma = P_pp.diagonal().cwiseMax(0.0).cwiseSqrt();
   row.sigma_max = std::sqrt(
       std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pp, Eigen::EigenvaluesOnly)
@@ -115,7 +119,7 @@ void RunRecorder::record(const LioFrameResult& r) {
     // Right perturbation R̂ = R Exp(δθ): the error as a rotation of G is δφ = R̂ δθ.
     const int a0 = NavState::offset<nav::R_G_I>();
     const Eigen::Matrix3d P_att =
-        r.T_G_I.R * r.covariance.block<3, 3>(a0, a0) * r.T_G_I.R.transpose();
+        r.T_G_I.R * r.covariance.template block<3, 3>(a0, a0) * r.T_G_I.R.transpose();
     row.att_sigma = P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
   }
   row.s = truth_.s_at(r.t);
@@ -139,7 +143,7 @@ void RunRecorder::record(const LioFrameResult& r) {
   {
     const int p0 = NavState::offset<nav::p_G_I>();
     const Eigen::Vector3d d = row.weak.tail<3>();
-    row.info_weak = d.dot(r.update.information.block<3, 3>(p0, p0) * d);
+    row.info_weak = d.dot(r.update.information.template block<3, 3>(p0, p0) * d);
   }
   row.iterations = r.update.iterations;
   row.converged = r.update.converged ? 1 : 0;
@@ -150,12 +154,25 @@ void RunRecorder::record(const LioFrameResult& r) {
   row.matched_first = lidar.matched_first;
   row.matched = lidar.matched;
   row.noise_scale = lidar.noise_scale;
+  const ChannelReport& wheel = r.channel(ChannelKind::kWheel);
+  row.wheel_used = wheel.matched;
+  row.wheel_chi2 = wheel.chi2;
+  if constexpr (State::template has<nav::s_W>() && State::template has<nav::p_I_W>()) {
+    const int s0 = State::template offset<nav::s_W>();
+    const int l0 = State::template offset<nav::p_I_W>();
+    row.wheel_scale = r.state.template get<nav::s_W>()(0);
+    row.wheel_scale_sigma = std::sqrt(std::max(0.0, r.covariance(s0, s0)));
+    row.lever_arm = r.state.template get<nav::p_I_W>();
+    row.lever_arm_sigma =
+        r.covariance.template block<3, 3>(l0, l0).diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
   row.timing = r.timing;
   rows_.push_back(row);
   check_failure(r, row);
 }
 
-void RunRecorder::check_failure(const LioFrameResult& r, const FrameRow& row) {
+template <class State>
+void RunRecorder::check_failure(const OdometryFrameResult<State>& r, const FrameRow& row) {
   if (!r.state.all_finite() || !r.covariance.allFinite()) fail(r.t, "non-finite state");
   if (consecutive_solver_ >= 3) fail(r.t, "update solver failed 3 frames in a row");
   if (consecutive_lost_ >= criterion_.lost_frames) {
@@ -174,6 +191,9 @@ void RunRecorder::check_failure(const LioFrameResult& r, const FrameRow& row) {
                   " m above max(--max-err, --max-err-pct of distance)");
   }
 }
+
+template void RunRecorder::record<NavState>(const OdometryFrameResult<NavState>&);
+template void RunRecorder::record<LiwState>(const OdometryFrameResult<LiwState>&);
 
 void RunRecorder::evaluate() {
   StampedTrajectory scored;
@@ -209,8 +229,9 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
          "weak_rx,weak_ry,weak_rz,"
          "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,"
          "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
-         "iterations,converged,map_written,propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,"
-         "frame_ms\n";
+         "iterations,converged,map_written,wheel_used,wheel_chi2,wheel_scale,wheel_scale_sigma,"
+         "lever_x_m,lever_y_m,lever_z_m,lever_sigma_x_m,lever_sigma_y_m,lever_sigma_z_m,"
+         "propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,frame_ms\n";
   char line[1024];
   for (const FrameRow& r : rows_) {
     std::snprintf(
@@ -218,7 +239,7 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.3f,%.3f,%.3f,%.3f,"
         "%.3f,%.3f,%.4g,%.4g,%.4g,%d,%d,"
         "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
-        "3f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,"
+        "3f,%d,%d,%d,%d,%.4g,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,"
         "%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
         r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees,
@@ -227,7 +248,9 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5), r.lambda(0), r.lambda(1),
         r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m, r.info_weak, r.valid,
         r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
-        r.converged, r.map_written, r.timing.propagate_ms, r.timing.prepare_ms, r.timing.detect_ms,
+        r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale,
+        r.wheel_scale_sigma, r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(),
+        r.lever_arm_sigma.x(), r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.timing.propagate_ms, r.timing.prepare_ms, r.timing.detect_ms,
         r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
   }

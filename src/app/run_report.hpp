@@ -19,6 +19,7 @@
 #include <fire_livwo/eval/odometry_metrics.hpp>
 #include <fire_livwo/eval/stamped_pose.hpp>
 #include <fire_livwo/fusion/lio_result.hpp>
+#include <fire_livwo/fusion/liw_odometry.hpp>
 
 #include "run_source.hpp"
 
@@ -55,6 +56,13 @@ struct FrameRow {
   std::size_t valid = 0, downsampled = 0;
   int offered = 0, matched_first = 0, matched = 0;
   double noise_scale = 1.0;
+  // Wheel channel (NaN / 0 without one).
+  int wheel_used = 0;                                       ///< the twist entered the update
+  double wheel_chi2 = std::numeric_limits<double>::quiet_NaN();  ///< its innovation d² (3 DoF)
+  double wheel_scale = std::numeric_limits<double>::quiet_NaN();  ///< s_W estimate
+  double wheel_scale_sigma = std::numeric_limits<double>::quiet_NaN();  ///< its 1σ
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d lever_arm_sigma = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   LioStageTimes timing;
 };
 
@@ -64,8 +72,9 @@ class RunRecorder {
   RunRecorder(const GroundTruth& truth, const FailureCriterion& criterion)
       : truth_(truth), criterion_(criterion) {}
 
-  /// Books one frame's result.
-  void record(const LioFrameResult& r);
+  /// Books one frame's result (State: NavState or LiwState, instantiated in run_report.cpp).
+  template <class State>
+  void record(const OdometryFrameResult<State>& r);
 
   /// The estimated trajectory (every frame with a new pose).
   const StampedTrajectory& estimate() const { return estimate_; }
@@ -90,7 +99,8 @@ class RunRecorder {
              bool simulated, double wall_s) const;
 
  private:
-  void check_failure(const LioFrameResult& r, const FrameRow& row);
+  template <class State>
+  void check_failure(const OdometryFrameResult<State>& r, const FrameRow& row);
   void fail(double t, const std::string& why);
 
   const GroundTruth& truth_;

@@ -43,7 +43,7 @@ double RunSource::progress(double data_t) const {
 }
 
 RunSource RunSource::open(const std::string& scenario, const std::string& bag,
-                          const std::string& calib) {
+                          const std::string& calib, bool wheel) {
   RunSource src;
   src.duration_s = std::numeric_limits<double>::quiet_NaN();
   if (!scenario.empty()) {
@@ -54,9 +54,9 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
       throw CommandError(std::string("--scenario ") + scenario + ": " + e.what(), 2);
     }
     SimulatorOptions so;
-    so.camera = false;  // the LiDAR-inertial modes use IMU + LiDAR only
+    so.camera = false;  // the modes so far use IMU + LiDAR (+ wheel)
     so.radar = false;
-    so.wheel = false;
+    so.wheel = wheel;
     src.sim_ = std::make_unique<Simulator>(sc, so);
     src.calibration = sc.calibration;
     src.description = "scenario " + sc.name;

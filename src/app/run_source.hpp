@@ -32,9 +32,11 @@ struct GroundTruth {
 class RunSource {
  public:
   /// Opens a scenario (built-in name or YAML file) or a bag (with `calib` or the
-  /// calibration.yaml beside it). Throws CommandError naming the option and the value.
+  /// calibration.yaml beside it). A simulated scenario runs the sensors the odometry reads:
+  /// IMU + LiDAR, and the wheel encoders when `wheel`. Throws CommandError naming the option and
+  /// the value.
   static RunSource open(const std::string& scenario, const std::string& bag,
-                        const std::string& calib);
+                        const std::string& calib, bool wheel = false);
 
   /// The next measurement in time order; false at the end.
   bool next(Measurement& m) { return sim_ ? sim_->next(m) : bag_->next(m); }

@@ -14,12 +14,18 @@
 ///     void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc);
 ///     // After the update: counts, the final noise scale, whether it constrained the state.
 ///     void finish(const State& x, ChannelReport& report);
+///     bool contributed() const;    // it added rows to the last update
+///     bool inconsistent() const;   // its residuals reject the whole update (χ² check)
 ///     // Pose information at the predicted state over (δθ, δp) (raw, before any projection).
 ///     const Eigen::Matrix<double, 6, 6>& prior_information() const;
 ///     // Insert this frame's data into the shared map at the posterior (only after a usable
 ///     update). std::size_t insert(VoxelMap& map, const State& x, const Eigen::Matrix<double, 6,
 ///     6>& P_pose);
 ///   };
+///
+/// Optional, for channels that own augmented state components (ExtendState<NavState, ...>):
+///     void initialise(State& x, ComponentSigmas<State>& sigma0) const;  // values, prior σ
+///     void process_noise(ComponentSigmas<State>& random_walk) const;    // [unit/√s]
 ///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
 
@@ -28,6 +34,7 @@
 #include <fire_livwo/map/voxel_map.hpp>
 
 #include <Eigen/Core>
+#include <limits>
 
 namespace fire_livwo {
 
@@ -60,6 +67,8 @@ struct ChannelContext {
   const PoseTrack* track = nullptr;  ///< IMU-rate poses over the frame (for undistortion)
   const State* x = nullptr;          ///< the predicted state at the frame end
   Eigen::Matrix<double, 6, 6> P_pose = Eigen::Matrix<double, 6, 6>::Zero();  ///< its pose block
+  /// Its whole covariance (innovation gates of velocity / bias measurements).
+  const Eigen::Matrix<double, State::kDof, State::kDof>* P = nullptr;
   const VoxelMap* map = nullptr;  ///< the shared map (read-only before the update)
   /// Lost: associate as far as the pose uncertainty can move a point (find_plane_within).
   bool widen_search = false;
@@ -84,6 +93,9 @@ struct ChannelReport {
   /// decided on, each descending (1/rad², then 1/m²).
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   double range_m = 0.0;     ///< characteristic range L of the scaling (m)
+  /// Squared Mahalanobis distance of the innovation at the predicted state, for channels that
+  /// gate by it (wheel: 3 DoF); NaN when not computed.
+  double chi2 = std::numeric_limits<double>::quiet_NaN();
   double prepare_ms = 0.0;  ///< CPU time of prepare() [ms]
   /// Matched / offered at the predicted state (0 without offers).
   double match_ratio() const {

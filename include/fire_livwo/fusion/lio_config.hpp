@@ -14,6 +14,7 @@
 #include <fire_livwo/fusion/lidar_channel_config.hpp>
 #include <fire_livwo/fusion/mode_policy.hpp>
 #include <fire_livwo/fusion/tracking_monitor.hpp>
+#include <fire_livwo/fusion/wheel_channel_config.hpp>
 #include <fire_livwo/map/voxel_map_config.hpp>
 
 #include <cmath>
@@ -40,6 +41,7 @@ struct LioConfig {
   double imu_max_gap_s = 0.05;        ///< an IMU interval longer than this is reported as a gap (s)
 
   LidarChannelConfig lidar;       ///< the LiDAR channel (filters, association, robust, degeneracy)
+  WheelChannelConfig wheel;       ///< the wheel channel (odometries with one: LiwOdometry)
   IeskfOptions ieskf{4, 1.0e-3};  ///< iterations and convergence (FAST-LIO2: ≤ 4, 1e-3)
   VoxelMapConfig map;             ///< the VoxelMap (root voxel 0.5 m, paper §V-A)
   LioInitialSigmas initial;       ///< prior at initialisation
@@ -86,6 +88,7 @@ struct LioConfig {
       initializer.validate();
       ieskf.validate();
       lidar.validate();
+      wheel.validate();
       fire_livwo::validate(map);
       detector.validate();
       policy.validate();

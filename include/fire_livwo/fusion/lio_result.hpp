@@ -24,7 +24,7 @@ namespace fire_livwo {
 enum class LioStatus {
   kInitialising,    ///< the static IMU initialisation is not done yet; nothing estimated
   kMapInitialised,  ///< first frame after initialisation: the map was built at the start pose
-  kOk,              ///< propagated and updated with the LiDAR
+  kOk,              ///< propagated and updated (LiDAR, or only the velocity channels: see reason)
   kNoUpdate,        ///< no LiDAR update (see LioNoUpdateReason); the state is only predicted
 };
 
@@ -107,7 +107,10 @@ struct OdometryFrameResult {
   State state;                                          ///< full state at t
   Eigen::Matrix<double, kDof, kDof> covariance =
       Eigen::Matrix<double, kDof, kDof>::Zero();  ///< error-state covariance
-  UpdateResult<kDof> update;                      ///< iterations, convergence, counts, information
+  /// The geometric stage (LiDAR, radar geometry): iterations, convergence, counts, information.
+  UpdateResult<kDof> update;
+  /// The velocity stage after it (wheel, Doppler; odometry.hpp), when the odometry has one.
+  UpdateResult<kDof> velocity_update;
   GeometricDegeneracyResult geometric;  ///< O_G, D_G (eqs. 21–23) at the predicted state
   bool geometric_evaluated = false;     ///< a geometric channel had data (else O_G is not set)
   ModeDecision decision;                ///< mode and channel weights in force

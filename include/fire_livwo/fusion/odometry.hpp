@@ -12,6 +12,8 @@
 /// a scan ending before the filter time or not covered by the IMU is refused untouched, IMU
 /// samples that go backwards are refused by the propagator and counted, IMU gaps are reported.
 
+#include <fire_livwo/core/augmented_process_model.hpp>
+#include <fire_livwo/core/component_sigmas.hpp>
 #include <fire_livwo/core/ieskf.hpp>
 #include <fire_livwo/core/imu_initializer.hpp>
 #include <fire_livwo/core/imu_propagator.hpp>
@@ -56,7 +58,8 @@ class Odometry {
         detector_(config.detector),
         policy_(config.policy),
         monitor_(config.tracking),
-        channels_(std::move(channels)...) {}
+        channels_(std::move(channels)...),
+        model_(ImuProcessModel(config.imu_noise), random_walk_of(channels_)) {}
 
   /// Sets the start pose T_G_I used at initialisation (the paper's known start pose): position
   /// and yaw are taken from it, roll and pitch from gravity (or the whole attitude, see
@@ -180,7 +183,7 @@ class Odometry {
   bool propagate(const LioFrame& frame, Result& result) {
     {
       ScopedStageTimer timer(result.timing.propagate_ms);
-      result.propagation = propagator_.propagate_to(*filter_, frame.t_end, &track_);
+      result.propagation = propagator_.propagate_to(*filter_, model_, frame.t_end, &track_);
     }
     result.imu_gap = result.propagation.gap_exceeded;
     fill_state(result);
@@ -199,6 +202,7 @@ class Odometry {
     ctx.track = &track_;
     ctx.x = &filter_->state();
     ctx.P_pose = pose_covariance();
+    ctx.P = &filter_->covariance();
     ctx.map = &map_;
     ctx.widen_search = monitor_.state() == TrackingState::kLost;
     for_each_channel([&](auto& c) {
@@ -251,10 +255,14 @@ class Odometry {
     });
   }
 
-  // The first frame with data builds the map at the start pose; without data it waits.
+  // The first frame with geometric data builds the map at the start pose; without it waits.
   void build_map(Result& result) {
     bool any = false;
-    for (const ChannelReport& r : result.channels) any = any || r.has_data;
+    for_each_channel([&](auto& c) {
+      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+        any = any || result.channels[static_cast<std::size_t>(c.kKind)].has_data;
+      }
+    });
     if (!any) {
       result.reason = no_update_reason(result);
       return;
@@ -266,21 +274,39 @@ class Odometry {
     result.usable = true;
   }
 
+  // Two stages, each an iterated update (eq. 4) over its channels:
+  //  1. the geometric channels (LiDAR, radar point-to-plane): the pose against the map. The
+  //     LiDAR channel's inherited map error (lidar_channel.hpp) shapes its information against
+  //     the prediction alone, so it must see the predicted prior, not one already sharpened by
+  //     other sensors — jointly, a velocity channel's information along the heading diluted the
+  //     map's pull and the heading drifted 126 mrad in 36 m of corridor (wheel_corridor clip).
+  //  2. the velocity / bias channels (wheel NHC, Doppler) on the stage-1 posterior: they shrink
+  //     what the geometry left free (the corridor axis) and bound the drift when the geometry
+  //     gives nothing or is rejected (FAST-LIVO2 updates its camera after the LiDAR likewise).
   void update(Result& result) {
     ScopedStageTimer timer(result.timing.update_ms);
     const State x_prior = filter_->state();
     const Covariance P_prior = filter_->covariance();
-    result.update =
-        std::apply([this](auto&... c) { return filter_->update(config_.ieskf, c...); }, channels_);
+    result.update = update_stage<true>();
     bool inconsistent = false;
     for_each_channel([&](auto& c) {
-      c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
-      inconsistent = inconsistent || c.inconsistent();
+      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+        c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
+        inconsistent = inconsistent || c.inconsistent();
+      }
     });
     if (result.update.updated && inconsistent) {
       filter_->reset(x_prior, P_prior);  // the χ² check failed: keep the prediction
       result.update.updated = false;
       result.reason = LioNoUpdateReason::kInconsistent;
+    }
+    if constexpr (kHasVelocityStage) {
+      result.velocity_update = update_stage<false>();
+      for_each_channel([&](auto& c) {
+        if constexpr (!std::decay_t<decltype(c)>::kGeometric) {
+          c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
+        }
+      });
     }
     if (result.update.updated) {
       result.status = LioStatus::kOk;
@@ -289,8 +315,30 @@ class Odometry {
     } else if (result.reason != LioNoUpdateReason::kInconsistent) {
       result.reason = no_update_reason(result);
     }
+    // Only the velocity stage updated: the state moved, the pose is not anchored (judge()).
+    if (result.velocity_update.updated) result.status = LioStatus::kOk;
     fill_state(result);
   }
+
+  // A stand-in for a channel outside the current stage.
+  struct OutOfStage {
+    void accumulate(const State&, int, InformationAccumulator<State>&) {}
+  };
+  template <bool Geometric, class C>
+  static decltype(auto) in_stage(C& c) {
+    if constexpr (C::kGeometric == Geometric) {
+      return (c);
+    } else {
+      return OutOfStage{};
+    }
+  }
+  template <bool Geometric>
+  UpdateResult<State::kDof> update_stage() {
+    return std::apply(
+        [this](auto&... c) { return filter_->update(config_.ieskf, in_stage<Geometric>(c)...); },
+        channels_);
+  }
+  static constexpr bool kHasVelocityStage = (... || !Channels::kGeometric);
 
   LioNoUpdateReason no_update_reason(const Result& result) const {
     if (result.update.solver_failed) return LioNoUpdateReason::kSolverFailed;
@@ -314,7 +362,13 @@ class Odometry {
                           x.template get<nav::b_g>().norm() > config_.tracking.max_gyro_bias_rad_s;
     bool dropped = false;
     for (const ChannelReport& r : result.channels) dropped = dropped || r.dropped_directions > 0;
-    result.usable = result.update.updated && result.update.converged && !diverged;
+    // Usable means anchored to the map: a velocity-only update (wheel, Doppler) bounds the drift
+    // but does not make the pose fit for map insertion or count as tracking.
+    bool anchored = false;
+    for_each_channel([&](auto& c) {
+      if constexpr (std::decay_t<decltype(c)>::kGeometric) anchored = anchored || c.contributed();
+    });
+    result.usable = result.update.updated && result.update.converged && !diverged && anchored;
     FrameVerdict v;
     v.usable_update = result.usable;
     v.degenerate = dropped || (result.geometric_evaluated && result.decision.geometric_degenerate);
@@ -387,7 +441,13 @@ class Odometry {
       }
     }
     const LioInitialSigmas& s = config_.initial;
-    Covariance P = Covariance::Identity();  // augmented components: unit σ until configured
+    // Augmented components: values and prior σ from the channels that own them (unit σ, the
+    // identity value otherwise).
+    ComponentSigmas<State> sigma0(1.0);
+    for_each_channel([&](auto& c) {
+      if constexpr (has_initialise<std::decay_t<decltype(c)>>::value) c.initialise(x, sigma0);
+    });
+    Covariance P = sigma0.covariance();
     const auto set = [&P](int offset, double sigma) {
       P.template block<3, 3>(offset, offset) = Mat3d::Identity() * sigma * sigma;
     };
@@ -413,6 +473,35 @@ class Odometry {
   static double yaw_of(const Mat3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
   template <class C, class = void>
+  struct has_initialise : std::false_type {};
+  template <class C>
+  struct has_initialise<C, std::void_t<decltype(std::declval<const C&>().initialise(
+                               std::declval<State&>(), std::declval<ComponentSigmas<State>&>()))>>
+      : std::true_type {};
+  template <class C, class = void>
+  struct has_process_noise : std::false_type {};
+  template <class C>
+  struct has_process_noise<C, std::void_t<decltype(std::declval<const C&>().process_noise(
+                                  std::declval<ComponentSigmas<State>&>()))>> : std::true_type {};
+
+  // The random walk of the augmented components, from the channels that own them.
+  static ComponentSigmas<State> random_walk_of(const std::tuple<Channels...>& channels) {
+    ComponentSigmas<State> rw(0.0);
+    std::apply(
+        [&rw](const auto&... c) {
+          (
+              [&] {
+                if constexpr (has_process_noise<std::decay_t<decltype(c)>>::value) {
+                  c.process_noise(rw);
+                }
+              }(),
+              ...);
+        },
+        channels);
+    return rw;
+  }
+
+  template <class C, class = void>
   struct has_lidar_counts : std::false_type {};
   template <class C>
   struct has_lidar_counts<C, std::void_t<decltype(std::declval<const C&>().counts())>>
@@ -428,6 +517,7 @@ class Odometry {
   ModePolicy policy_;
   TrackingMonitor monitor_;
   std::tuple<Channels...> channels_;
+  AugmentedProcessModel<State> model_;  // IMU kinematics (eq. 1) + random walks of extras
   PoseTrack track_;
   bool map_built_ = false;
   bool prepared_ = false;  // the channels prepared the current frame
