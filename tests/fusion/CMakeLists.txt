@@ -8,6 +8,8 @@ if(TARGET fire_livwo::sim)
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
   fire_livwo_add_test(test_odometry_health SOURCES test_odometry_health.cpp
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
+  fire_livwo_add_test(test_liw_clip SOURCES test_liw_clip.cpp
+                      LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
 endif()
 fire_livwo_add_test(test_lio_synthetic SOURCES test_lio_synthetic.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_frame_assembler SOURCES test_frame_assembler.cpp LIBS fire_livwo::fusion)
@@ -23,6 +25,11 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
                    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_lio_clip
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_summary.cmake)
+  add_test(NAME fire_livwo_run_livw_clip
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli> -DMODE=livw
+                   -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/wheel_corridor.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_livw_clip
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_summary.cmake)
   add_test(NAME fire_livwo_run_unknown_mode
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml

@@ -1,7 +1,10 @@
-# Runs `fire_livwo run` on the LIO clip and checks its outputs: cmake -DCLI=... -DSCENARIO=...
-# -DOUT=... -P check_run_summary.cmake. Fails unless the run succeeds, writes every output file,
+# Runs `fire_livwo run` on a clip and checks its outputs: cmake -DCLI=... -DSCENARIO=...
+# -DOUT=... [-DMODE=lio|livw] -P check_run_summary.cmake. Fails unless the run succeeds, writes every output file,
 # and summary.json reports an unfailed run within the clip's drift bound.
-execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --mode lio --out "${OUT}" --quiet
+if(NOT DEFINED MODE)
+  set(MODE lio)
+endif()
+execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --mode ${MODE} --out "${OUT}" --quiet
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fire_livwo run failed (${rc}): ${err}")
@@ -23,7 +26,7 @@ string(JSON mode GET "${json}" mode)
 string(JSON failed GET "${json}" failed)
 string(JSON drift GET "${json}" drift_pct)
 string(JSON distance GET "${json}" distance_m)
-if(NOT mode STREQUAL "lio" OR NOT failed STREQUAL "OFF" OR drift GREATER 0.5 OR distance LESS 25)
+if(NOT mode STREQUAL "${MODE}" OR NOT failed STREQUAL "OFF" OR drift GREATER 0.5 OR distance LESS 25)
   message(FATAL_ERROR "unexpected summary: mode ${mode}, failed ${failed}, drift ${drift} %, "
                       "distance ${distance} m")
 endif()

@@ -6,6 +6,7 @@
 #include <fire_livwo/eval/odometry_metrics.hpp>
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #include <fire_livwo/fusion/lio_odometry.hpp>
+#include <fire_livwo/fusion/liw_odometry.hpp>
 #include <fire_livwo/sim/scenario.hpp>
 #include <fire_livwo/sim/simulator.hpp>
 
@@ -31,34 +32,37 @@ inline LioConfig config_for(const Scenario& sc) {
 inline Pose pose_of(const Eigen::Isometry3d& T) { return Pose{T.linear(), T.translation()}; }
 
 /// What a clip run produced.
-struct ClipRun {
-  std::vector<LioFrameResult> frames;
+template <class State>
+struct ClipRunOf {
+  std::vector<OdometryFrameResult<State>> frames;
   StampedTrajectory estimate;
   StampedTrajectory truth;
   OdometryMetrics metrics;
   double path_length_m = 0.0;
 };
+/// A LIO clip run.
+using ClipRun = ClipRunOf<NavState>;
 
-/// Runs LIO (IMU + LiDAR only) over a scenario; `tamper(frame_index, frame)` may alter frames.
-template <class Tamper>
-ClipRun run_clip(const Scenario& sc, const LioConfig& config, Tamper&& tamper) {
+/// Runs an odometry over a scenario (IMU + LiDAR, and the wheel when `wheel`);
+/// `tamper(frame_index, frame)` may alter frames.
+template <class Odo, class Tamper>
+auto run_odometry_clip(Odo& lio, const Scenario& sc, bool wheel, Tamper&& tamper) {
   SimulatorOptions opt;
   opt.radar = false;
   opt.camera = false;
-  opt.wheel = false;
+  opt.wheel = wheel;
   Simulator sim(sc, opt);
-  LioOdometry lio(config, pose_of(sc.calibration.T_I_L));
   const TrajectoryState x0 = sim.trajectory().at(0.0);
   lio.set_initial_pose(Pose{x0.R_G_I, x0.p_G_I});
   FrameAssembler assembler;
-  ClipRun run;
+  ClipRunOf<std::decay_t<decltype(lio.filter().state())>> run;
   Measurement m;
   LioFrame frame;
   std::size_t index = 0;
   auto drain = [&] {
     while (assembler.next(frame)) {
       tamper(index++, frame);
-      LioFrameResult r = lio.process(frame);
+      auto r = lio.process(frame);
       if (r.has_pose() && (run.estimate.empty() || r.t > run.estimate.back().t)) {
         StampedPose p;
         p.t = r.t;
@@ -89,6 +93,13 @@ ClipRun run_clip(const Scenario& sc, const LioConfig& config, Tamper&& tamper) {
   run.metrics = evaluate_odometry(run.estimate, run.truth, cps);
   run.path_length_m = sc.path_length_m();
   return run;
+}
+
+/// Runs LIO (IMU + LiDAR only) over a scenario; `tamper(frame_index, frame)` may alter frames.
+template <class Tamper>
+ClipRun run_clip(const Scenario& sc, const LioConfig& config, Tamper&& tamper) {
+  LioOdometry lio(config, pose_of(sc.calibration.T_I_L));
+  return run_odometry_clip(lio, sc, false, tamper);
 }
 
 /// Runs LIO over a scenario unchanged.

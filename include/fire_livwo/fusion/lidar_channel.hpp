@@ -292,8 +292,9 @@ class LidarChannel {
     // Split the map's error (G) into heading + position (inherited) and tilt (independent).
     Matrix6 Pi_h = Matrix6::Identity(), Pi_t = Matrix6::Zero();
     const Vec3d z = Vec3d::UnitZ();
-    Pi_h.template topLeftCorner<3, 3>() = z * z.transpose();
-    Pi_t.template topLeftCorner<3, 3>() = Mat3d::Identity() - z * z.transpose();
+    const Mat3d Z = config_.map_error_inherit_heading ? Mat3d(z * z.transpose()) : Mat3d::Zero();
+    Pi_h.template topLeftCorner<3, 3>() = Z;
+    Pi_t.template topLeftCorner<3, 3>() = Mat3d::Identity() - Z;
     P_inherited_ = to_body(R_prior_, Pi_h * map_cov_G_ * Pi_h);
     P_tilt_ = to_body(R_prior_, Pi_t * map_cov_G_ * Pi_t);
     // P_δ = P − P_m clamped to PSD: P_m is a mean over planes built at different times.
