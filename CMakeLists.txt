@@ -19,6 +19,17 @@ set(FIRE_LIVWO_DISABLE_MODULES "" CACHE STRING
     "Modules under src/ not to build, e.g. 'sim;io' (core, factors and testing are always built)")
 set(FIRE_LIVWO_SANITIZE "" CACHE STRING
     "Sanitizers for fire_livwo's own targets, e.g. 'address,undefined' (empty: none)")
+option(FIRE_LIVWO_FUZZ "Build the libFuzzer programs of tests/fuzz (clang; own targets get \
+coverage instrumentation, and AddressSanitizer + UBSan unless FIRE_LIVWO_SANITIZE says otherwise)" OFF)
+if(FIRE_LIVWO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "fire_livwo: FIRE_LIVWO_FUZZ=ON needs clang (libFuzzer), not "
+                        "${CMAKE_CXX_COMPILER_ID}; scripts/fuzz.sh configures it")
+  endif()
+  if(NOT FIRE_LIVWO_SANITIZE)
+    set(FIRE_LIVWO_SANITIZE "address,undefined")
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -65,7 +76,9 @@ fire_livwo_install_package()
 
 if(FIRE_LIVWO_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
+  add_subdirectory(tests)  # tests/fuzz too (its regression test; its fuzzers when FIRE_LIVWO_FUZZ)
+elseif(FIRE_LIVWO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FIRE_LIVWO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

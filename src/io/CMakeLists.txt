@@ -18,9 +18,15 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   find_library(FIRE_LIVWO_ROSTIME_LIBRARY rostime)
   find_library(FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY roscpp_serialization)
   find_library(FIRE_LIVWO_CPP_COMMON_LIBRARY cpp_common)
+  # The bag check decompresses bz2 and lz4 chunks itself (bag_structure.cpp), with the libraries
+  # librosbag-storage uses.
+  find_package(BZip2 QUIET)
+  find_library(FIRE_LIVWO_ROSLZ4_LIBRARY roslz4)
+  find_path(FIRE_LIVWO_ROSLZ4_INCLUDE_DIR NAMES roslz4/lz4s.h)
   if(FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND EXISTS "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}/nav_msgs/Odometry.h"
      AND EXISTS "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}/std_msgs/Float64.h" AND FIRE_LIVWO_ROSTIME_LIBRARY
-     AND FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY AND FIRE_LIVWO_CPP_COMMON_LIBRARY)
+     AND FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY AND FIRE_LIVWO_CPP_COMMON_LIBRARY
+     AND BZIP2_FOUND AND FIRE_LIVWO_ROSLZ4_LIBRARY AND FIRE_LIVWO_ROSLZ4_INCLUDE_DIR)
     set(FIRE_LIVWO_IO_BAG ON)
   endif()
 endif()
@@ -28,7 +34,7 @@ if(FIRE_LIVWO_IO_BAG)
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_structure.cpp bag_codec.cpp bag_reader.cpp bag_writer.cpp
        radar_bag_reader.cpp)
 else()
-  message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage and the sensor_msgs, nav_msgs, std_msgs headers)")
+  message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage, roslz4, bzip2 and the sensor_msgs, nav_msgs, std_msgs headers)")
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io_unavailable.cpp)
 endif()
 
@@ -39,7 +45,9 @@ if(FIRE_LIVWO_IO_BAG)
   # Consumers test FIRE_LIVWO_HAVE_ROSBAG_STORAGE to know whether BagReader/BagWriter work.
   target_compile_definitions(fire_livwo_io PUBLIC FIRE_LIVWO_HAVE_ROSBAG_STORAGE=1)
   target_include_directories(fire_livwo_io SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
-                             "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}")
+                             "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}" "${FIRE_LIVWO_ROSLZ4_INCLUDE_DIR}")
+  # Plain library paths (as for rosbag): the exported static target then needs no find_dependency.
+  target_link_libraries(fire_livwo_io PRIVATE ${BZIP2_LIBRARIES} "${FIRE_LIVWO_ROSLZ4_LIBRARY}")
   set(FIRE_LIVWO_ROSBAG_LIBRARIES ${rosbag_storage_LIBRARIES} "${FIRE_LIVWO_ROSTIME_LIBRARY}"
       "${FIRE_LIVWO_ROSCPP_SERIALIZATION_LIBRARY}" "${FIRE_LIVWO_CPP_COMMON_LIBRARY}"
       CACHE INTERNAL "libraries for code that includes rosbag headers")

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -15,11 +16,15 @@
 #include <std_msgs/Header.h>
 #include <boost/make_shared.hpp>
 
+#include <fire_livwo/core/detail/escape.hpp>
+
 #include "bag_structure.hpp"
 #include "text_util.hpp"
 
 namespace fire_livwo::io_detail {
 namespace {
+
+using detail::escape_bytes;
 
 using sensor_msgs::PointField;
 
@@ -120,8 +125,8 @@ struct FieldReader {
 /// Checks the geometry of a cloud; returns "" when consistent, else the reason.
 std::string check_cloud(const sensor_msgs::PointCloud2& c) {
   std::ostringstream why;
-  if (c.point_step == 0 && c.width * c.height > 0) return "point_step is 0";
   const std::uint64_t n = static_cast<std::uint64_t>(c.width) * c.height;
+  if (c.point_step == 0 && n > 0) return "point_step is 0";
   if (static_cast<std::uint64_t>(c.row_step) < static_cast<std::uint64_t>(c.width) * c.point_step) {
     why << "row_step " << c.row_step << " < width " << c.width << " × point_step " << c.point_step;
     return why.str();
@@ -136,15 +141,16 @@ std::string check_cloud(const sensor_msgs::PointCloud2& c) {
   for (const auto& f : c.fields) {
     const int size = type_size(f.datatype);
     if (size == 0) {
-      why << "field '" << f.name << "' has unknown datatype " << static_cast<int>(f.datatype);
+      why << "field '" << escape_bytes(f.name) << "' has unknown datatype "
+          << static_cast<int>(f.datatype);
       return why.str();
     }
     const std::uint64_t end =
         static_cast<std::uint64_t>(f.offset) +
         static_cast<std::uint64_t>(size) * std::max<std::uint32_t>(1, f.count);
     if (n > 0 && end > c.point_step) {
-      why << "field '" << f.name << "' (offset " << f.offset << ", " << size
-          << " bytes) does not fit in point_step " << c.point_step;
+      why << "field '" << escape_bytes(f.name) << "' (offset " << f.offset << ", " << size
+          << " bytes × count " << f.count << ") does not fit in point_step " << c.point_step;
       return why.str();
     }
   }
@@ -362,28 +368,20 @@ nav_msgs::Odometry to_message(const WheelTwist& w) {
 // ---- message -> measurement -------------------------------------------------------------------
 
 template <typename Msg>
-boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::string& why) {
+boost::shared_ptr<Msg> deserialize_checked(const std::uint8_t* data, std::size_t size,
+                                           std::string& why) {
   const std::string expected = ros::message_traits::datatype<Msg>();
-  if (mi.getDataType() != expected) {
-    why = "message type '" + mi.getDataType() + "', expected '" + expected + "'";
-    return {};
-  }
-  if (mi.getMD5Sum() != ros::message_traits::md5sum<Msg>()) {
-    why = "message definition (md5sum " + mi.getMD5Sum() + ") differs from " + expected + "'s";
-    return {};
-  }
   try {
-    std::vector<std::uint8_t> raw(mi.size());
-    ros::serialization::OStream out(raw.data(), static_cast<std::uint32_t>(raw.size()));
-    mi.write(out);
-    Walker w(raw.data(), raw.size());
-    if (!walk<Msg>(w) || !w.done()) {
-      why = "cannot be decoded as " + expected + ": its " + std::to_string(raw.size()) +
+    Walker w(data, size);
+    if (size > std::numeric_limits<std::uint32_t>::max() || !walk<Msg>(w) || !w.done()) {
+      why = "cannot be decoded as " + expected + ": its " + std::to_string(size) +
             " bytes do not match the message layout";
       return {};
     }
     auto p = boost::make_shared<Msg>();
-    ros::serialization::IStream in(raw.data(), static_cast<std::uint32_t>(raw.size()));
+    // IStream only reads, but takes a mutable pointer.
+    ros::serialization::IStream in(const_cast<std::uint8_t*>(data),
+                                   static_cast<std::uint32_t>(size));
     ros::serialization::deserialize(in, *p);
     return p;
   } catch (const std::exception& e) {
@@ -394,18 +392,42 @@ boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::strin
   return {};
 }
 
-template boost::shared_ptr<std_msgs::Header> instantiate<std_msgs::Header>(
-    const rosbag::MessageInstance&, std::string&);
-template boost::shared_ptr<std_msgs::Float64> instantiate<std_msgs::Float64>(
-    const rosbag::MessageInstance&, std::string&);
-template boost::shared_ptr<sensor_msgs::Imu> instantiate<sensor_msgs::Imu>(
-    const rosbag::MessageInstance&, std::string&);
-template boost::shared_ptr<sensor_msgs::PointCloud2> instantiate<sensor_msgs::PointCloud2>(
-    const rosbag::MessageInstance&, std::string&);
-template boost::shared_ptr<sensor_msgs::Image> instantiate<sensor_msgs::Image>(
-    const rosbag::MessageInstance&, std::string&);
-template boost::shared_ptr<nav_msgs::Odometry> instantiate<nav_msgs::Odometry>(
-    const rosbag::MessageInstance&, std::string&);
+template <typename Msg>
+boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::string& why) {
+  const std::string expected = ros::message_traits::datatype<Msg>();
+  if (mi.getDataType() != expected) {
+    why = "message type '" + escape_bytes(mi.getDataType()) + "', expected '" + expected + "'";
+    return {};
+  }
+  if (mi.getMD5Sum() != ros::message_traits::md5sum<Msg>()) {
+    why = "message definition (md5sum " + escape_bytes(mi.getMD5Sum()) + ") differs from " +
+          expected + "'s";
+    return {};
+  }
+  try {
+    std::vector<std::uint8_t> raw(mi.size());
+    ros::serialization::OStream out(raw.data(), static_cast<std::uint32_t>(raw.size()));
+    mi.write(out);
+    return deserialize_checked<Msg>(raw.data(), raw.size(), why);
+  } catch (const std::exception& e) {
+    why = std::string("cannot be decoded: ") + e.what();
+  } catch (...) {
+    why = "cannot be decoded";
+  }
+  return {};
+}
+
+#define FIRE_LIVWO_BAG_MESSAGE(Msg)                                                               \
+  template boost::shared_ptr<Msg> instantiate<Msg>(const rosbag::MessageInstance&, std::string&); \
+  template boost::shared_ptr<Msg> deserialize_checked<Msg>(const std::uint8_t*, std::size_t,      \
+                                                           std::string&);
+FIRE_LIVWO_BAG_MESSAGE(std_msgs::Header)
+FIRE_LIVWO_BAG_MESSAGE(std_msgs::Float64)
+FIRE_LIVWO_BAG_MESSAGE(sensor_msgs::Imu)
+FIRE_LIVWO_BAG_MESSAGE(sensor_msgs::PointCloud2)
+FIRE_LIVWO_BAG_MESSAGE(sensor_msgs::Image)
+FIRE_LIVWO_BAG_MESSAGE(nav_msgs::Odometry)
+#undef FIRE_LIVWO_BAG_MESSAGE
 
 ImuSample decode_imu(const sensor_msgs::Imu& msg) {
   ImuSample x;
@@ -495,10 +517,11 @@ bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why) {
   } else if (msg.encoding == "bgr8" || msg.encoding == "8UC3") {
     format = PixelFormat::kBgr8;
   } else {
-    why = "unsupported image encoding '" + msg.encoding + "' (mono8, rgb8, bgr8)";
+    why = "unsupported image encoding '" + escape_bytes(msg.encoding) + "' (mono8, rgb8, bgr8)";
     return false;
   }
-  const std::uint64_t row = static_cast<std::uint64_t>(msg.width) * bytes_per_pixel(format);
+  const std::uint64_t row =
+      static_cast<std::uint64_t>(msg.width) * static_cast<std::uint64_t>(bytes_per_pixel(format));
   if (msg.width == 0 || msg.height == 0 || msg.width > 65535 || msg.height > 65535) {
     why = "image size " + std::to_string(msg.width) + "×" + std::to_string(msg.height);
     return false;
@@ -506,7 +529,7 @@ bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why) {
   if (msg.step < row || msg.data.size() != static_cast<std::uint64_t>(msg.step) * msg.height) {
     why = "image data holds " + std::to_string(msg.data.size()) + " bytes for step " +
           std::to_string(msg.step) + " × height " + std::to_string(msg.height) + " (width " +
-          std::to_string(msg.width) + ", " + msg.encoding + ")";
+          std::to_string(msg.width) + ", " + escape_bytes(msg.encoding) + ")";
     return false;
   }
   img.t = to_seconds(msg.header.stamp);
@@ -519,6 +542,22 @@ bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why) {
                 static_cast<std::size_t>(row));
   }
   return true;
+}
+
+PointCloudMessage to_point_cloud_message(const sensor_msgs::PointCloud2& c) {
+  PointCloudMessage m;
+  m.header_stamp = to_seconds(c.header.stamp);
+  m.t = m.header_stamp;
+  m.frame_id = c.header.frame_id;
+  m.height = c.height;
+  m.width = c.width;
+  m.point_step = c.point_step;
+  m.row_step = c.row_step;
+  m.is_bigendian = c.is_bigendian != 0;
+  m.fields.reserve(c.fields.size());
+  for (const auto& f : c.fields) m.fields.push_back({f.name, f.offset, f.datatype, f.count});
+  m.data = c.data;
+  return m;
 }
 
 WheelTwist decode_wheel(const nav_msgs::Odometry& msg) {

@@ -3,6 +3,8 @@
 // time, and the checked decoding of a bag's message (type, md5sum and serialised layout checked
 // before ros::serialization runs). Layouts in bag_io.hpp. Private to the io module.
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include <nav_msgs/Odometry.h>
@@ -14,6 +16,7 @@
 
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
+#include <fire_livwo/sensors/point_cloud_message.hpp>
 
 namespace fire_livwo::io_detail {
 
@@ -53,6 +56,11 @@ nav_msgs::Odometry to_message(const WheelTwist& w);
 /// sensor_msgs/Imu, sensor_msgs/PointCloud2, sensor_msgs/Image and nav_msgs/Odometry.
 template <typename Msg>
 boost::shared_ptr<Msg> instantiate(const rosbag::MessageInstance& mi, std::string& why);
+/// The message serialised in `size` bytes at `data` when they walk Msg's layout exactly; else
+/// null with the reason in `why`. Never throws. Instantiated for the types of instantiate().
+template <typename Msg>
+boost::shared_ptr<Msg> deserialize_checked(const std::uint8_t* data, std::size_t size,
+                                           std::string& why);
 
 /// IMU sample of a sensor_msgs/Imu (angular velocity, linear acceleration; the stamp).
 ImuSample decode_imu(const sensor_msgs::Imu& msg);
@@ -64,6 +72,8 @@ bool decode_radar(const sensor_msgs::PointCloud2& c, RadarScan& scan, std::strin
 /// Image of a sensor_msgs/Image (padding removed; exposure left 0); false with the reason for an
 /// unsupported encoding or inconsistent sizes.
 bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why);
+/// A cloud with every field kept, as the driver published it (stamps t = header_stamp).
+PointCloudMessage to_point_cloud_message(const sensor_msgs::PointCloud2& c);
 /// Wheel twist of a nav_msgs/Odometry (twist.covariance[35] < 0: no yaw rate).
 WheelTwist decode_wheel(const nav_msgs::Odometry& msg);
 

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include <nav_msgs/Odometry.h>
@@ -25,6 +26,8 @@ using DamagedMessages = std::map<std::pair<std::string, long long>, std::string>
 /// Checks a bag's structure. @throws std::runtime_error (naming the path) when librosbag-storage
 /// could not read it safely; returns the individually damaged messages.
 DamagedMessages check_bag_structure(const std::string& path);
+/// The same check of a bag held in memory; `name` stands for the path in errors.
+DamagedMessages check_bag_bytes(std::string_view bytes, const std::string& name);
 
 /// Walks a ROS1 serialised message with bounds checks, so that a corrupted array length is
 /// caught before ros::serialization resizes a vector to it (gigabytes, or bad_alloc).

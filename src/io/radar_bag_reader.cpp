@@ -26,22 +26,6 @@ using io_detail::to_seconds;
 
 constexpr std::size_t kMaxProblems = 20;
 
-PointCloudMessage to_cloud(const sensor_msgs::PointCloud2& c) {
-  PointCloudMessage m;
-  m.header_stamp = to_seconds(c.header.stamp);
-  m.t = m.header_stamp;
-  m.frame_id = c.header.frame_id;
-  m.height = c.height;
-  m.width = c.width;
-  m.point_step = c.point_step;
-  m.row_step = c.row_step;
-  m.is_bigendian = c.is_bigendian != 0;
-  m.fields.reserve(c.fields.size());
-  for (const auto& f : c.fields) m.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  m.data = c.data;
-  return m;
-}
-
 }  // namespace
 
 struct RadarBagReader::Impl {
@@ -109,7 +93,7 @@ bool RadarBagReader::next(RadarBagItem& item) {
           problem(topic, record, why);
           continue;
         }
-        PointCloudMessage cloud = to_cloud(*msg);
+        PointCloudMessage cloud = io_detail::to_point_cloud_message(*msg);
         cloud.record_time = record;
         if (!s.o.trigger_topic.empty()) {
           if (!s.trigger_pending || record - s.trigger_record > s.o.trigger_max_age_s) {

@@ -11,6 +11,8 @@
 #include <system_error>
 #include <vector>
 
+#include <fire_livwo/core/detail/escape.hpp>
+
 namespace fire_livwo::io_detail {
 
 /// Shortest round-trip text of a double ("nan", "inf", "-inf" for the non-finite values).
@@ -64,9 +66,8 @@ inline std::vector<std::string_view> split(std::string_view s, char sep, bool sk
 /// "path:line N: 'text': why", the shape of every parse error of the io module.
 inline std::string line_error(const std::string& path, std::size_t line_no, std::string_view text,
                               const std::string& why) {
-  std::string shown(trim(text));
-  if (shown.size() > 200) shown = shown.substr(0, 200) + "...";
-  return path + ":" + std::to_string(line_no) + ": '" + shown + "': " + why;
+  return path + ":" + std::to_string(line_no) + ": '" + detail::escape_bytes(trim(text), 200) +
+         "': " + why;
 }
 
 /// Opens a file for reading. @throws std::runtime_error naming the path.

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fire_livwo/core/detail/escape.hpp>
 #include <fire_livwo/map/voxel_map.hpp>
 
 namespace fire_livwo {
@@ -79,11 +80,11 @@ inline PcdHeaderCheck check_pcd_header(const std::string& path) {
         data_offset = static_cast<std::streamoff>(in.tellg());
         break;
       } else if (key != "VERSION" && key != "VIEWPOINT") {
-        r.problem = "unexpected header line '" + line.substr(0, 60) + "'";
+        r.problem = "unexpected header line '" + detail::escape_bytes(line, 60) + "'";
         return r;
       }
     } catch (const std::exception&) {
-      r.problem = "bad number in header line '" + line.substr(0, 60) + "'";
+      r.problem = "bad number in header line '" + detail::escape_bytes(line, 60) + "'";
       return r;
     }
   }
@@ -93,7 +94,7 @@ inline PcdHeaderCheck check_pcd_header(const std::string& path) {
     return r;
   }
   if (data != "ascii" && data != "binary" && data != "binary_compressed") {
-    r.problem = "unknown DATA type '" + data + "'";
+    r.problem = "unknown DATA type '" + detail::escape_bytes(data, 60) + "'";
     return r;
   }
   if (width * height != r.points) {

@@ -76,6 +76,19 @@ TEST(PcdIo, UnreadableFilesAreReportedWithTheirPath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(garbage), std::string::npos) << e.what();
   }
+  // Untrusted header bytes are quoted escaped, never echoed raw to a terminal.
+  {
+    std::ofstream f(garbage, std::ios::binary);
+    f << "VERSION 0.7\nFIELDS\x1b[2J x\x01\n";
+  }
+  try {
+    read_points_pcd(garbage);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("unexpected header line 'FIELDS\\x1b[2J x\\x01'"),
+              std::string::npos)
+        << e.what();
+  }
   std::filesystem::remove(garbage);
   // A binary file cut short: the header promises more points than the data holds.
   const std::string cut = temp_path("truncated.pcd");

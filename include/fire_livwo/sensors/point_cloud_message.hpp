@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <fire_livwo/core/detail/escape.hpp>
+
 namespace fire_livwo {
 
 /// Datatype codes of a field (the values of sensor_msgs/PointField).
@@ -79,10 +81,10 @@ struct PointCloudMessage {
     }
     return nullptr;
   }
-  /// The field names, space separated (for error messages).
+  /// The field names, space separated and escaped (for error messages).
   [[nodiscard]] std::string field_names() const {
     std::string s;
-    for (const auto& f : fields) s += (s.empty() ? "" : " ") + f.name;
+    for (const auto& f : fields) s += (s.empty() ? "" : " ") + detail::escape_bytes(f.name, 40);
     return s.empty() ? "<none>" : s;
   }
   /// "" when the layout is consistent (sizes, offsets, known datatypes), else the reason.
@@ -102,12 +104,13 @@ struct PointCloudMessage {
     for (const auto& f : fields) {
       const int s = point_field_size(f.datatype);
       if (s == 0) {
-        return "field '" + f.name + "' has unknown datatype " + std::to_string(f.datatype);
+        return "field '" + detail::escape_bytes(f.name) + "' has unknown datatype " +
+               std::to_string(f.datatype);
       }
       if (n > 0 &&
           static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(s) > point_step) {
-        return "field '" + f.name + "' (offset " + std::to_string(f.offset) + ", " +
-               std::to_string(s) + " bytes) does not fit in point_step " +
+        return "field '" + detail::escape_bytes(f.name) + "' (offset " + std::to_string(f.offset) +
+               ", " + std::to_string(s) + " bytes) does not fit in point_step " +
                std::to_string(point_step);
       }
     }
