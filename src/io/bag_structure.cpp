@@ -198,7 +198,7 @@ std::string decompress_bz2(std::string& in, std::uint32_t size, std::string& out
     s.next_out = buf.at(produced);
     s.avail_out = static_cast<unsigned int>(
         std::min<std::size_t>(buf.room(produced), std::numeric_limits<unsigned int>::max()));
-    const unsigned int room = s.avail_out;
+    const unsigned int room = s.avail_out, input = s.avail_in;
     const int rc = BZ2_bzDecompress(&s);
     produced += room - s.avail_out;
     if (rc == BZ_STREAM_END) break;
@@ -206,7 +206,7 @@ std::string decompress_bz2(std::string& in, std::uint32_t size, std::string& out
       why = "bz2 data error " + std::to_string(rc);
       break;
     }
-    if (s.avail_in == 0 && s.avail_out > 0) {
+    if ((s.avail_in == 0 && s.avail_out > 0) || (s.avail_in == input && s.avail_out == room)) {
       why = "bz2 stream truncated";
       break;
     }
