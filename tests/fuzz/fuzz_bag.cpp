@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = fire_livwo::fuzz::scratch_file("bag");
+  static const std::string path = fire_livwo::fuzz::scratch_file_removed_at_exit("bag");
   fire_livwo::fuzz::bag(data, size, path);
   return 0;
 }

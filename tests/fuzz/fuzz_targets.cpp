@@ -1,10 +1,13 @@
 // The bodies of the fuzz targets (fuzz_targets.hpp).
 #include "fuzz_targets.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <variant>
+#include <vector>
 
 #include <unistd.h>
 
@@ -89,6 +92,17 @@ std::string scratch_file(const std::string& stem) {
                                         ? std::filesystem::path("/dev/shm")
                                         : std::filesystem::temp_directory_path();
   return (dir / ("fire_livwo_fuzz_" + stem + "_" + std::to_string(::getpid()))).string();
+}
+
+std::string scratch_file_removed_at_exit(const std::string& stem) {
+  static std::vector<std::string> paths;  // the files of this process
+  if (paths.empty()) {
+    std::atexit([] {
+      for (const auto& p : paths) std::remove(p.c_str());
+    });
+  }
+  paths.push_back(scratch_file(stem));
+  return paths.back();
 }
 
 void pointcloud2(const std::uint8_t* data, std::size_t size) {

@@ -30,4 +30,7 @@ void config(const std::uint8_t* data, std::size_t size, const std::string& scrat
 /// exists, else the system temp directory).
 std::string scratch_file(const std::string& stem);
 
+/// scratch_file(stem), removed when the process exits normally (the fuzzers' entry points).
+std::string scratch_file_removed_at_exit(const std::string& stem);
+
 }  // namespace fire_livwo::fuzz
