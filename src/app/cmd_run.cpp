@@ -50,7 +50,7 @@ struct RunOptions {
   bool map_error_offset_only = false;   // the common map error without its rotation
   bool map_error_uncorrelated = false;  // the map's position error independent of the prior
   bool wheel_fixed_calibration = false;
-  bool map_error_heading_independent = false;  // only the map's position error inherited  // wheel lever arm and scale held at the calibration
+  bool map_error_heading_inherited = false;  // the map's heading error inherited too  // wheel lever arm and scale held at the calibration
 };
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
@@ -97,7 +97,7 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
   c.lidar.map_error_common = !o.map_error_independent;
   c.lidar.map_error_rotation = !o.map_error_offset_only;
   c.lidar.map_error_correlated = !o.map_error_uncorrelated;
-  c.lidar.map_error_inherit_heading = !o.map_error_heading_independent;
+  c.lidar.map_error_inherit_heading = o.map_error_heading_inherited;
   try {
     c.policy.mode = parse_fusion_mode(o.mode);
   } catch (const std::invalid_argument& e) {
@@ -247,8 +247,8 @@ void add_run(CLI::App& sub) {
                "the map's common error without its rotation (an offset only)");
   sub.add_flag("--map-error-uncorrelated", o->map_error_uncorrelated,
                "the map's position error independent of the pose prior (Woodbury bound)");
-  sub.add_flag("--map-error-heading-independent", o->map_error_heading_independent,
-               "only the map's position error inherited; its heading error independent (Woodbury)");
+  sub.add_flag("--map-error-heading-inherited", o->map_error_heading_inherited,
+               "the map's heading error inherited with its position (default: independent)");
   sub.add_flag("--wheel-fixed-calibration", o->wheel_fixed_calibration,
                "wheel lever arm and scale held at the calibration (not estimated online)");
   sub.callback([o] { run(*o); });

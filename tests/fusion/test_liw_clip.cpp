@@ -47,9 +47,10 @@ TEST(LiwClip, WheelCorridorConsistentWithOnlineScale) {
     wheel_used += r.channel(fl::ChannelKind::kWheel).matched;
   }
   ASSERT_GT(scored, 400u);
-  EXPECT_GE(static_cast<double>(within) / scored, 0.9) << "error within 3 sigma";
-  EXPECT_LT(nees / scored, 3.0) << "mean position NEES";
-  EXPECT_GE(static_cast<double>(wheel_used) / scored, 0.95) << "frames with a wheel update";
+  const double n = static_cast<double>(scored);
+  EXPECT_GE(static_cast<double>(within) / n, 0.9) << "error within 3 sigma";
+  EXPECT_LT(nees / n, 3.0) << "mean position NEES";
+  EXPECT_GE(static_cast<double>(wheel_used) / n, 0.95) << "frames with a wheel update";
   EXPECT_EQ(odo.wheel_stats().non_finite, 0u);
 
   // The scale: the scenario's encoders read 1.02 × the true speed, the calibration says 1.0.

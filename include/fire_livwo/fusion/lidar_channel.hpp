@@ -269,7 +269,8 @@ class LidarChannel {
     return 0.5 * (C + C.transpose());
   }
 
-  // The map's POSITION and HEADING errors are inherited (map_error_correlated): this filter built
+  // The map's POSITION (and, with map_error_inherit_heading, HEADING) errors are inherited
+  // (map_error_correlated): this filter built
   // the map from earlier poses, whose position and yaw errors the current one still carries —
   // nothing in LIO observes them absolutely. That error is e = e_m + δ, e_m ~ N(0, P_m) the
   // map's, δ what accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
@@ -289,7 +290,8 @@ class LidarChannel {
     const Eigen::LDLT<Matrix6> ldlt(P_gate_);
     if (ldlt.info() != Eigen::Success || !(P_gate_.diagonal().minCoeff() > 0.0)) return;
     P_prior_inv_ = ldlt.solve(Matrix6::Identity());
-    // Split the map's error (G) into heading + position (inherited) and tilt (independent).
+    // Split the map's error (G) into position [+ heading] (inherited) and the rest of the
+    // rotation (independent).
     Matrix6 Pi_h = Matrix6::Identity(), Pi_t = Matrix6::Zero();
     const Vec3d z = Vec3d::UnitZ();
     const Mat3d Z = config_.map_error_inherit_heading ? Mat3d(z * z.transpose()) : Mat3d::Zero();
@@ -381,8 +383,8 @@ class LidarChannel {
   Mat3d R_prior_ = Mat3d::Identity();  // the prior pose
   Vec3d t_prior_ = Vec3d::Zero();
   Matrix6 P_prior_inv_ = Matrix6::Zero();  // map-relative position (map_error_correlated)
-  Matrix6 P_inherited_ = Matrix6::Zero();  // heading + position part of P_m (body coordinates)
-  Matrix6 P_tilt_ = Matrix6::Zero();       // tilt part of P_m
+  Matrix6 P_inherited_ = Matrix6::Zero();  // position [+ heading] part of P_m (body coordinates)
+  Matrix6 P_tilt_ = Matrix6::Zero();       // rotation part of P_m not inherited
   Matrix6 map_cov_G_ = Matrix6::Zero();    // P_m over (δφ in G, δp)
   Matrix6 P_delta_ = Matrix6::Zero();
   bool map_relative_ = false;

@@ -69,10 +69,12 @@ struct LidarChannelConfig {
   /// the pose prior, bounded by Woodbury (right for a map made by someone else; for a self-built
   /// map it counts the same error twice and σ shrinks frame after frame).
   bool map_error_correlated = true;
-  /// With map_error_correlated: the heading is inherited with the position. false: only the
-  /// position is, the heading joins the tilt in the independent (Woodbury) part — the scan then
-  /// informs the heading, which another channel that turns it (the wheel NHC) needs.
-  bool map_error_inherit_heading = true;
+  /// With map_error_correlated: the heading is inherited with the position. false (default):
+  /// only the position is, the heading joins the tilt in the independent (Woodbury) part — the
+  /// scan then informs the heading, which another channel that turns it (the wheel NHC) needs:
+  /// with the heading inherited, LIVW's heading drifted to −16 mrad in Tunnel1 of the smoke-free
+  /// mine (AvgErr 1.90 m over 280 m) against 0.3 mrad with it independent (AvgErr 1.16 m).
+  bool map_error_inherit_heading = false;
   RobustConfig robust;               ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;  ///< per-direction update
 
