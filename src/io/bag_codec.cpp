@@ -203,8 +203,8 @@ void put_u16(std::uint8_t* p, std::uint16_t v) { std::memcpy(p, &v, 2); }
 
 // ---- message <-> measurement ----------------------------------------------------------------
 
-constexpr std::uint32_t kLidarStep = 22;  // x y z intensity (f32) ring (u16) time (f32)
-constexpr std::uint32_t kRadarStep = 20;  // x y z doppler power (f32)
+constexpr std::uint32_t kLidarStep = 23;  // x y z intensity (f32) ring (u16) time (f32) label (u8)
+constexpr std::uint32_t kRadarStep = 21;  // x y z doppler power (f32) label (u8)
 
 /// x, y, z (float32 at offsets 0, 4, 8) followed by `more`: the head of both clouds' layouts.
 std::vector<PointField> xyz_and(std::initializer_list<PointField> more) {
@@ -290,11 +290,13 @@ sensor_msgs::PointCloud2 to_message(const LidarScan& scan) {
   return cloud_message(scan.t, "LiDAR", "lidar",
                        xyz_and({make_field("intensity", 12, PointField::FLOAT32),
                                 make_field("ring", 16, PointField::UINT16),
-                                make_field("time", 18, PointField::FLOAT32)}),
+                                make_field("time", 18, PointField::FLOAT32),
+                                make_field("label", 22, PointField::UINT8)}),
                        kLidarStep, scan.points, [](std::uint8_t* p, const LidarPoint& q) {
                          put_f32(p + 12, q.intensity);
                          put_u16(p + 16, q.ring);
                          put_f32(p + 18, q.time_offset);
+                         p[22] = q.label;
                          return put_xyz(p, q.p_L);
                        });
 }
@@ -302,10 +304,12 @@ sensor_msgs::PointCloud2 to_message(const LidarScan& scan) {
 sensor_msgs::PointCloud2 to_message(const RadarScan& scan) {
   return cloud_message(scan.t, "radar", "radar",
                        xyz_and({make_field("doppler", 12, PointField::FLOAT32),
-                                make_field("power", 16, PointField::FLOAT32)}),
+                                make_field("power", 16, PointField::FLOAT32),
+                                make_field("label", 20, PointField::UINT8)}),
                        kRadarStep, scan.points, [](std::uint8_t* p, const RadarPoint& q) {
                          put_f32(p + 12, q.doppler);
                          put_f32(p + 16, q.power);
+                         p[20] = q.label;
                          return put_xyz(p, q.p_R);
                        });
 }
@@ -413,12 +417,20 @@ ImuSample decode_imu(const sensor_msgs::Imu& msg) {
   return x;
 }
 
+namespace {
+/// A `label` field's value as the uint8 ground-truth class (out of range: 0).
+std::uint8_t label_of(double v) {
+  return v >= 0.0 && v <= 255.0 ? static_cast<std::uint8_t>(v) : std::uint8_t{0};
+}
+}  // namespace
+
 bool decode_lidar(const sensor_msgs::PointCloud2& c, LidarScan& scan, std::string& why) {
   XyzFields xyz;
   if (!open_cloud(c, xyz, why)) return false;
   const FieldReader &fx = xyz.x, &fy = xyz.y, &fz = xyz.z;
   const FieldReader fi = find_field(c, {"intensity", "reflectivity"});
   const FieldReader fr = find_field(c, {"ring", "line"});
+  const FieldReader fl = find_field(c, {"label"});  // simulator ground truth, optional
   // Time offset since the header stamp: Velodyne `time` [s]; Ouster `t` and Livox `offset_time`
   // [ns]; Hesai-style `timestamp` is absolute [s].
   FieldReader ft = find_field(c, {"time"});
@@ -452,6 +464,7 @@ bool decode_lidar(const sensor_msgs::PointCloud2& c, LidarScan& scan, std::strin
       const double ring = fr.as_double(p, swap);
       q.ring = ring >= 0.0 && ring <= 65535.0 ? static_cast<std::uint16_t>(ring) : 0;
     }
+    if (fl.present()) q.label = label_of(fl.as_double(p, swap));
     if (ft.present()) {
       if (ft.datatype == PointField::FLOAT32 && !absolute) {
         q.time_offset = ft.as_float(p, swap);
@@ -470,6 +483,7 @@ bool decode_radar(const sensor_msgs::PointCloud2& c, RadarScan& scan, std::strin
   if (!open_cloud(c, xyz, why)) return false;
   const FieldReader fd = find_field(c, {"doppler", "velocity", "v_r", "range_rate"});
   const FieldReader fp = find_field(c, {"power", "snr", "rcs", "intensity"});
+  const FieldReader fl = find_field(c, {"label"});
   const bool swap = c.is_bigendian != 0;
   scan.t = to_seconds(c.header.stamp);
   start_points(c, scan.points);
@@ -478,6 +492,7 @@ bool decode_radar(const sensor_msgs::PointCloud2& c, RadarScan& scan, std::strin
     q.p_R = xyz.at(p, swap);
     if (fd.present()) q.doppler = fd.as_float(p, swap);
     if (fp.present()) q.power = fp.as_float(p, swap);
+    if (fl.present()) q.label = label_of(fl.as_double(p, swap));
     scan.points.push_back(q);
   });
   return true;

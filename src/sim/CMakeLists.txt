@@ -25,6 +25,7 @@ fire_livwo_add_module(sim
     world.cpp
     imu_model.cpp
     wheel_model.cpp
+    lidar_link_budget.cpp
     lidar_model.cpp
     radar_model.cpp
     camera_model.cpp

@@ -18,6 +18,8 @@ LidarSimulator::LidarSimulator(const Scenario& scenario, const World& world,
     : model_(scenario.lidar),
       T_I_L_(scenario.calibration.T_I_L),
       range_sigma_(scenario.calibration.noise.lidar_range_m),
+      bearing_sigma_(scenario.lidar.bearing_noise_rad),
+      budget_(scenario.lidar),
       noiseless_(scenario.noiseless),
       world_(world),
       smoke_(smoke),
@@ -47,7 +49,6 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
   const double s0 = line_.project(x0.p_G_I + x0.R_G_I * t_I_L, s_hint_);
   s_hint_ = s0;
   const Eigen::Vector3d tangent = line_.at(s0).tangent();
-  const double beta0 = smoke_.lidar_beta(s0);
   // Each point is taken from the pose at its own time (real motion distortion). Poses are
   // evaluated at kKnots instants across the scan and interpolated (slerp / linear): at robot
   // speeds the interpolation error is below 1e-6 m.
@@ -59,6 +60,7 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     q[static_cast<std::size_t>(k)] = Eigen::Quaterniond(xk.R_G_I);
     pk[static_cast<std::size_t>(k)] = xk.p_G_I;
   }
+  const bool first_only = model_.return_mode == LidarReturnMode::kFirst;
   for (int i = 0; i < n; ++i) {
     const double dt = period * i / n;
     const int ring = i % model_.lines;
@@ -73,43 +75,71 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     ++st.beams;
     RayHit hit;
     const bool has_hit = world_.intersect(origin, dir, model_.max_range_m, hit);
-    const double surface = has_hit ? hit.range : model_.max_range_m;
-    double range = -1.0;
-    float intensity = 0.0f;
-    // Smoke: the first scattering event lies at an exponential distance of rate β_lidar; a
-    // fraction of those scatterings echo back strongly enough to be detected (false points).
-    if (beta0 > 0.0) {
-      const double scatter = -std::log(std::max(1e-300, 1.0 - rng_.uniform())) / beta0;
-      const bool echoes = rng_.uniform() < model_.false_return_prob;
-      if (scatter < surface && scatter > model_.min_range_m && echoes) {
-        range = scatter;
-        intensity = static_cast<float>(3.0 + 10.0 * rng_.uniform());
-        ++st.smoke_returns;
-      }
+    const double surface_range = has_hit ? hit.range : model_.max_range_m;
+    const double ds_per_m = dir.dot(tangent);
+    // The surface echo, behind the two-way optical depth along the beam.
+    std::optional<LidarEcho> wall;
+    if (has_hit) {
+      const double rho_cos = world_.albedo(hit) * std::abs(hit.normal.dot(dir));
+      const double t = std::exp(-smoke_.optical_depth(s0, ds_per_m, hit.range, true));
+      wall = budget_.surface(rho_cos, t, hit.range);
     }
-    if (range < 0.0 && has_hit && hit.range > model_.min_range_m) {
-      const double rho = world_.albedo(hit);
-      const double cos_i = std::abs(hit.normal.dot(dir));
-      const double ds_per_m = dir.dot(tangent);
-      const double two_way = std::exp(-2.0 * smoke_.optical_depth(s0, ds_per_m, hit.range, true));
-      const double r = std::max(hit.range, 1.0);
-      if (rho * cos_i * two_way / (r * r) >= model_.detect_threshold) {
-        range = hit.range;
-        intensity = static_cast<float>(std::clamp(255.0 * rho * cos_i * two_way, 1.0, 255.0));
-        ++st.wall_returns;
-      }
+    // Smoke as a soft target in range bins before the surface.
+    SmokeEchoes smoke = budget_.smoke(smoke_, s0, ds_per_m, surface_range, first_only, rng_);
+    if (model_.false_return_prob < 1.0) {
+      if (smoke.first && rng_.uniform() >= model_.false_return_prob) smoke = SmokeEchoes{};
     }
-    if (range < 0.0) {
+    // Return selection: first, strongest, or both (one point when they coincide).
+    std::array<const LidarEcho*, 2> picked{nullptr, nullptr};
+    const LidarEcho* first = smoke.first ? &*smoke.first : (wall ? &*wall : nullptr);
+    const LidarEcho* strongest = wall ? &*wall : nullptr;
+    if (smoke.strongest && (!strongest || smoke.strongest->strength > strongest->strength)) {
+      strongest = &*smoke.strongest;
+    }
+    switch (model_.return_mode) {
+      case LidarReturnMode::kFirst:
+        picked[0] = first;
+        break;
+      case LidarReturnMode::kStrongest:
+        picked[0] = strongest;
+        break;
+      case LidarReturnMode::kDual:
+        picked[0] = first;
+        if (strongest != first) picked[1] = strongest;
+        break;
+    }
+    if (!picked[0]) {
       ++st.lost;
       continue;
     }
-    if (!noiseless_) range += rng_.normal(range_sigma_);
-    LidarPoint p;
-    p.p_L = (range * d_L).cast<float>();
-    p.intensity = intensity;
-    p.time_offset = static_cast<float>(dt);
-    p.ring = static_cast<std::uint16_t>(ring);
-    out.points.push_back(p);
+    // Bearing noise: the beam leaves a little off its nominal direction (one draw per beam).
+    Eigen::Vector3d d_meas = d_L;
+    if (!noiseless_ && bearing_sigma_ > 0.0) {
+      const Eigen::Vector3d e1 = d_L.unitOrthogonal();
+      const Eigen::Vector3d e2 = d_L.cross(e1);
+      d_meas = (d_L + rng_.normal(bearing_sigma_) * e1 + rng_.normal(bearing_sigma_) * e2)
+                   .normalized();
+    }
+    for (const LidarEcho* e : picked) {
+      if (!e) continue;
+      double range = e->range_m;
+      if (!noiseless_) range += rng_.normal(range_sigma_);
+      if (range < model_.min_range_m) continue;  // the sensor measures nothing closer
+      if (e->label == PointLabel::kSmoke) {
+        ++st.smoke_returns;
+      } else {
+        ++st.wall_returns;
+      }
+      LidarPoint p;
+      p.p_L = (range * d_meas).cast<float>();
+      // Reflectivity byte as the AVIA reports it: the received strength range-compensated on
+      // the hard-target equation, 0–255.
+      p.intensity = static_cast<float>(std::clamp(std::round(255.0 * e->reflectivity), 0.0, 255.0));
+      p.time_offset = static_cast<float>(dt);
+      p.ring = static_cast<std::uint16_t>(ring);
+      p.label = static_cast<std::uint8_t>(e->label);
+      out.points.push_back(p);
+    }
   }
   if (stats) *stats = st;
   return out;

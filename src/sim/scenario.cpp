@@ -49,6 +49,20 @@ Eigen::Isometry3d extrinsic(YamlMap& parent, const std::string& key, const Eigen
   return T;
 }
 
+/// An optional string naming one of `options` (`fallback` when absent).
+template <typename T>
+T optional_choice(YamlMap& s, const std::string& key, T fallback,
+                  std::initializer_list<std::pair<const char*, T>> options) {
+  const std::string t = s.text_or(key, "");
+  if (t.empty()) return fallback;
+  std::string names;
+  for (const auto& o : options) {
+    if (t == o.first) return o.second;
+    names += (names.empty() ? "" : ", ") + std::string(o.first);
+  }
+  s.fail(s.key_path(key), t, "must be one of " + names);
+}
+
 /// `start_m` < `end_m` of a zone along the path.
 void check_zone(const YamlMap& s, double start_m, double end_m) {
   if (!(end_m > start_m)) {
@@ -118,6 +132,11 @@ void parse_trajectory(YamlMap s, TrajectoryModel& tr) {
   tr.lateral_offset_m = s.number_or("lateral_offset_m", 0.0, Range{-10.0, 10.0});
   tr.sensor_height_m = s.number_or("sensor_height_m", 0.6, Range{0.05, 10.0});
   tr.max_yaw_rate_radps = s.number_or("max_yaw_rate_radps", 0.2, Range{0.0, 10.0, true});
+  tr.wander_offset_m = s.number_or("wander_offset_m", 0.25, Range{0.0, 5.0});
+  tr.wander_wavelength_m = s.number_or("wander_wavelength_m", 5.0, Range{0.5, 1000.0});
+  tr.floor_roll_rad = s.number_or("floor_roll_deg", 1.0, Range{0.0, 20.0}) * kDeg;
+  tr.floor_pitch_rad = s.number_or("floor_pitch_deg", 0.5, Range{0.0, 20.0}) * kDeg;
+  tr.floor_wavelength_m = s.number_or("floor_wavelength_m", 3.0, Range{0.2, 1000.0});
   tr.start_position_m = s.vec3_or("start_position_m", Eigen::Vector3d::Zero(), 1e6);
   tr.start_heading_rad = s.number_or("start_heading_deg", 0.0, Range{-360.0, 360.0}) * kDeg;
   s.finish();
@@ -136,8 +155,19 @@ void parse_imu(YamlMap s, Scenario& sc) {
       s.number_or("acc_bias_random_walk_mps3_rthz", 3.0e-4, Range{0.0, 1.0});
   sc.imu.gyro_bias0 = s.vec3_or("gyro_bias0_radps", Eigen::Vector3d(0.002, -0.001, 0.0015), 1.0);
   sc.imu.acc_bias0 = s.vec3_or("acc_bias0_mps2", Eigen::Vector3d(0.02, -0.03, 0.01), 5.0);
+  sc.imu.gyro_scale = s.vec3_or("gyro_scale_pct", Eigen::Vector3d(0.3, -0.2, 0.25), 10.0) / 100.0;
+  sc.imu.acc_scale = s.vec3_or("acc_scale_pct", Eigen::Vector3d(0.2, -0.1, 0.15), 10.0) / 100.0;
+  sc.imu.misalignment_rad =
+      s.vec3_or("misalignment_deg", Eigen::Vector3d(0.05, -0.04, 0.06), 5.0) * kDeg;
+  sc.imu.vibration_acc_mps2 = s.number_or("vibration_acc_mps2", 0.2, Range{0.0, 50.0});
+  sc.imu.vibration_gyro_radps = s.number_or("vibration_gyro_radps", 0.01, Range{0.0, 5.0});
+  sc.imu.vibration_hz = s.number_or("vibration_hz", 25.0, Range{0.1, 1000.0});
   cal.gravity_mps2 = s.number_or("gravity_mps2", 9.81, Range{9.0, 10.5});
   s.finish();
+  if (sc.imu.vibration_hz >= 0.5 * sc.imu.rate_hz) {
+    s.fail(s.key_path("vibration_hz"), std::to_string(sc.imu.vibration_hz),
+           "must be below half of imu.rate_hz");
+  }
   cal.imu_rate_hz = sc.imu.rate_hz;
 }
 
@@ -149,14 +179,28 @@ void parse_lidar(YamlMap s, Scenario& sc) {
   l.fov_horizontal_rad = s.number_or("fov_horizontal_deg", 70.4, Range{1.0, 180.0}) * kDeg;
   l.fov_vertical_rad = s.number_or("fov_vertical_deg", 77.2, Range{1.0, 180.0}) * kDeg;
   l.lines = s.integer_or("lines", 6, 1, 128);
-  l.min_range_m = s.number_or("min_range_m", 0.5, Range{0.0, 10.0});
+  l.min_range_m = s.number_or("min_range_m", 1.0, Range{0.0, 10.0});
   l.max_range_m = s.number_or("max_range_m", 200.0, Range{1.0, 1000.0});
   cal.noise.lidar_range_m = s.number_or("range_noise_m", 0.02, Range{0.0, 1.0});
-  l.false_return_prob = s.number_or("false_return_prob", 0.5, Range{0.0, 1.0});
-  l.detect_threshold = s.number_or("detect_threshold", 2.0e-4, Range{0.0, 1.0});
+  l.bearing_noise_rad = s.number_or("bearing_noise_deg", 0.05, Range{0.0, 5.0}) * kDeg;
+  cal.noise.lidar_bearing_rad = l.bearing_noise_rad;
+  l.false_return_prob = s.number_or("false_return_prob", 1.0, Range{0.0, 1.0});
+  l.detect_threshold = s.number_or("detect_threshold", 0.1 / (190.0 * 190.0), Range{0.0, 1.0});
+  l.return_mode = optional_choice<LidarReturnMode>(s, "return_mode", LidarReturnMode::kFirst,
+                                                   {{"first", LidarReturnMode::kFirst},
+                                                    {"strongest", LidarReturnMode::kStrongest},
+                                                    {"dual", LidarReturnMode::kDual}});
+  l.pulse_width_ns = s.number_or("pulse_width_ns", 4.0, Range{0.1, 100.0});
+  l.full_overlap_m = s.number_or("full_overlap_m", 3.0, Range{0.0, 100.0});
+  l.smoke_lidar_ratio_sr = s.number_or("smoke_lidar_ratio_sr", 1.0e4, Range{1.0, 1e6});
+  l.smoke_fluctuation_shape = s.number_or("smoke_fluctuation_shape", 4.0, Range{0.1, 1000.0});
   cal.T_I_L =
       extrinsic(s, "T_I_L", Eigen::Vector3d(0.05, 0.0, 0.08), Eigen::Vector3d::Zero(), false);
   s.finish();
+  if (l.full_overlap_m < l.min_range_m) {
+    s.fail(s.key_path("full_overlap_m"), std::to_string(l.full_overlap_m),
+           "must be at least lidar.min_range_m");
+  }
   if (l.max_range_m <= l.min_range_m) {
     s.fail(s.key_path("max_range_m"), std::to_string(l.max_range_m),
            "must exceed lidar.min_range_m");
@@ -216,6 +260,16 @@ void parse_wheel(YamlMap s, Scenario& sc) {
   w.rate_hz = s.number_or("rate_hz", 50.0, Range{1.0, 1000.0});
   w.scale = s.number_or("scale", 1.0, Range{0.5, 1.5});
   w.yaw_rate = s.boolean_or("yaw_rate", true);
+  w.track_m = s.number_or("track_m", 0.555, Range{0.05, 10.0});
+  w.driver_track_multiplier = s.number_or("driver_track_multiplier", 1.5, Range{0.5, 5.0});
+  w.effective_track_multiplier = s.number_or("effective_track_multiplier", 1.7, Range{0.5, 5.0});
+  w.effective_track_variation_pct =
+      s.number_or("effective_track_variation_pct", 15.0, Range{0.0, 50.0});
+  w.latency_s = s.number_or("latency_ms", 20.0, Range{0.0, 1000.0}) * 1e-3;
+  w.stamp_jitter_s = s.number_or("stamp_jitter_ms", 2.0, Range{0.0, 100.0}) * 1e-3;
+  w.slip_bursts_per_100m = s.number_or("slip_bursts_per_100m", 2.0, Range{0.0, 100.0});
+  w.slip_burst_length_m = s.number_or("slip_burst_length_m", 1.0, Range{0.0, 100.0});
+  w.slip_burst_ratio = s.number_or("slip_burst_ratio", 0.3, Range{-0.9, 5.0});
   cal.noise.wheel_speed_mps = s.number_or("speed_noise_mps", 0.02, Range{0.0, 1.0});
   cal.noise.wheel_yaw_rate_radps = s.number_or("yaw_rate_noise_radps", 0.01, Range{0.0, 1.0});
   cal.p_I_W = s.vec3_or("p_I_W_m", Eigen::Vector3d(0.0, 0.0, -0.35), 10.0);
@@ -267,6 +321,11 @@ void validate_scenario(const Scenario& sc) {
   if (std::abs(tr.lateral_offset_m) > 0.5 * sc.width_m - 0.3) {
     yaml_fail(src, "trajectory.lateral_offset_m", std::to_string(tr.lateral_offset_m),
               "puts the robot outside the tunnel of width " + std::to_string(sc.width_m) + " m");
+  }
+  if (std::abs(tr.lateral_offset_m) + tr.wander_offset_m > 0.5 * sc.width_m - 0.3) {
+    yaml_fail(src, "trajectory.wander_offset_m", std::to_string(tr.wander_offset_m),
+              "with lateral_offset_m puts the robot within 0.3 m of the walls (width " +
+                  std::to_string(sc.width_m) + " m)");
   }
   if (tr.sensor_height_m >= sc.wall_height_m + sc.arch_height_m) {
     yaml_fail(src, "trajectory.sensor_height_m", std::to_string(tr.sensor_height_m),

@@ -116,7 +116,7 @@ bool Simulator::next(Measurement& m) {
       break;
     }
     default:
-      m = s.wheel.measure(traj.at(best_t));
+      m = s.wheel.measure(best_t, [&traj](double t) { return traj.at(t); });
       break;
   }
   return true;

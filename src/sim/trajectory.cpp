@@ -17,7 +17,15 @@ double smoothstep5_integral(double u) {
 
 }  // namespace
 
-Trajectory::Trajectory(const Scenario& scenario) : line_(scenario), model_(scenario.trajectory) {
+Trajectory::Trajectory(const Scenario& scenario)
+    : line_(scenario),
+      model_(scenario.trajectory),
+      weave_(scenario.trajectory.wander_offset_m, scenario.trajectory.wander_wavelength_m,
+             scenario.seed, 201),
+      roll_(scenario.trajectory.floor_roll_rad, scenario.trajectory.floor_wavelength_m,
+            scenario.seed, 202),
+      pitch_(scenario.trajectory.floor_pitch_rad, scenario.trajectory.floor_wavelength_m * 1.37,
+             scenario.seed, 203) {
   const double v = model_.speed_mps;
   cruise_s_ = std::max(0.0, (line_.length() - v * model_.accel_time_s) / v);
   duration_ = model_.still_start_s + 2.0 * model_.accel_time_s + cruise_s_ + model_.still_end_s;
@@ -68,33 +76,46 @@ TrajectoryState Trajectory::at(double t) const {
   x.t = t;
   double s_dot, s_ddot;
   path_position(t, x.s, s_dot, s_ddot);
-  const CentreLinePoint c = line_.at(x.s);
-  const double d = model_.lateral_offset_m;
+  const double s = x.s;
+  const CentreLinePoint c = line_.at(s);
+  // Lateral offset d(s) = offset + weave, and its derivatives in s.
+  const double d = model_.lateral_offset_m + weave_.d(s);
+  const double d1 = weave_.d(s, 1), d2 = weave_.d(s, 2);
   const double h = model_.sensor_height_m;
   const double cp = std::cos(c.heading);
   const double sp = std::sin(c.heading);
   const Eigen::Vector3d tan_h(cp, sp, 0.0);
   const Eigen::Vector3d left(-sp, cp, 0.0);
   const double k = c.curvature;
-  // p(s) = c(s) + d·n(s) + h·e_z and its first two derivatives in s.
+  const double k1 = c.dcurvature;
+  // p(s) = c(s) + d(s)·n(s) + h·e_z and its first two derivatives in s (n' = −κ t, t' = κ n).
   x.p_G_I = c.c + d * left + h * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d dp = tan_h + Eigen::Vector3d(0, 0, c.grade) - d * k * tan_h;
-  const Eigen::Vector3d ddp =
-      k * left + Eigen::Vector3d(0, 0, c.dgrade) - d * (c.dcurvature * tan_h + k * k * left);
+  const Eigen::Vector3d dp = (1.0 - k * d) * tan_h + d1 * left + Eigen::Vector3d(0, 0, c.grade);
+  const Eigen::Vector3d ddp = (k + d2 - d * k * k) * left - (2.0 * d1 * k + d * k1) * tan_h +
+                              Eigen::Vector3d(0, 0, c.dgrade);
   x.v_G = dp * s_dot;
   x.a_G = ddp * s_dot * s_dot + dp * s_ddot;
-  // Attitude R = Rz(ψ)·Ry(θ), θ = −atan γ (nose up when climbing).
-  const double theta = -std::atan(c.grade);
-  const double ct = std::cos(theta);
-  const double st = std::sin(theta);
-  Eigen::Matrix3d Rz, Ry;
-  Rz << cp, -sp, 0, sp, cp, 0, 0, 0, 1;
+  // Yaw follows the horizontal velocity (a wheeled base moves where it points):
+  // ψ_b = ψ + atan2(d', 1 − κd).
+  const double u = 1.0 - k * d, u1 = -k1 * d - k * d1;
+  const double psi = c.heading + std::atan2(d1, u);
+  const double psi_s = k + (u * d2 - d1 * u1) / (u * u + d1 * d1);
+  // Pitch follows the grade (nose up when climbing) plus the floor's undulation; roll the floor.
+  const double theta = -std::atan(c.grade) + pitch_.d(s);
+  const double theta_s = -c.dgrade / (1.0 + c.grade * c.grade) + pitch_.d(s, 1);
+  const double phi = roll_.d(s), phi_s = roll_.d(s, 1);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double cy = std::cos(psi), sy = std::sin(psi);
+  Eigen::Matrix3d Rz, Ry, Rx;
+  Rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
   Ry << ct, 0, st, 0, 1, 0, -st, 0, ct;
-  x.R_G_I = Rz * Ry;
-  const double psi_dot = k * s_dot;
-  const double theta_dot = -c.dgrade * s_dot / (1.0 + c.grade * c.grade);
-  // ω_I = Ryᵀ·(0, 0, ψ̇) + (0, θ̇, 0).
-  x.omega_I = Eigen::Vector3d(-st * psi_dot, theta_dot, ct * psi_dot);
+  Rx << 1, 0, 0, 0, cf, -sf, 0, sf, cf;
+  x.R_G_I = Rz * Ry * Rx;
+  // Body rates of R = Rz(ψ)·Ry(θ)·Rx(φ): ω = (φ̇ − ψ̇ sθ, θ̇ cφ + ψ̇ cθ sφ, −θ̇ sφ + ψ̇ cθ cφ).
+  const double psi_dot = psi_s * s_dot, theta_dot = theta_s * s_dot, phi_dot = phi_s * s_dot;
+  x.omega_I = Eigen::Vector3d(phi_dot - psi_dot * st, theta_dot * cf + psi_dot * ct * sf,
+                              -theta_dot * sf + psi_dot * ct * cf);
   return x;
 }
 

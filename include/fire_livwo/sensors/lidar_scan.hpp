@@ -14,6 +14,9 @@ struct LidarPoint {
   float intensity = 0.0f;                         ///< return intensity (reflectivity, 0..255)
   float time_offset = 0.0f;  ///< time since the scan start stamp LidarScan::t [s], ≥ 0
   std::uint16_t ring = 0;    ///< laser (line) index that produced the return
+  /// Ground truth of simulated data: 0 surface, 1 smoke echo (see docs/file_formats.md); 0 for
+  /// recorded data without the field.
+  std::uint8_t label = 0;
 };
 
 /// A LiDAR sweep. The stamp is the scan *start*; point i was measured at t + points[i].time_offset,

@@ -1,6 +1,7 @@
 #pragma once
 /// @file One 4D radar scan: points with Doppler range rate and power.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +15,9 @@ struct RadarPoint {
   /// radar moving with velocity v_R gives d = −u·v_R with u = p_R/|p_R| (see docs/conventions.md).
   float doppler = 0.0f;
   float power = 0.0f;  ///< received power / SNR [dB]
+  /// Ground truth of simulated data: 0 surface, 2 multipath ghost, 3 false alarm (see
+  /// docs/file_formats.md); 0 for recorded data without the field.
+  std::uint8_t label = 0;
 };
 
 /// A radar scan; all points share the stamp (the frame is short compared with the motion).

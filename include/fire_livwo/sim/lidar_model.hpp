@@ -1,11 +1,13 @@
 #pragma once
 /// @file LiDAR model (Livox AVIA-like): a non-repetitive precessing rosette over a 70.4° × 77.2°
-/// field of view, each point taken at its own time from the moving pose, range noise, and smoke:
-/// two-way attenuation shortens the range and beams echo off particles (false points in the air).
+/// field of view, each point taken at its own time from the moving pose, range and bearing noise,
+/// and the link budget of lidar_link_budget.hpp: surfaces and smoke range bins (a soft target
+/// along the beam) detected against one threshold, reported as first, strongest or dual returns.
 
 #include <functional>
 
 #include <fire_livwo/sensors/lidar_scan.hpp>
+#include <fire_livwo/sim/lidar_link_budget.hpp>
 #include <fire_livwo/sim/random.hpp>
 #include <fire_livwo/sim/scenario.hpp>
 #include <fire_livwo/sim/smoke_field.hpp>
@@ -20,8 +22,8 @@ using PoseFunction = std::function<TrajectoryState(double)>;
 /// Per-scan statistics (ground truth for detectors and tests).
 struct LidarScanStats {
   int beams = 0;          ///< beams emitted
-  int wall_returns = 0;   ///< returns off surfaces
-  int smoke_returns = 0;  ///< false returns off smoke particles
+  int wall_returns = 0;   ///< points off surfaces
+  int smoke_returns = 0;  ///< points off smoke particles (label 1)
   int lost = 0;           ///< beams with no detectable echo
 };
 
@@ -40,6 +42,8 @@ class LidarSimulator {
   LidarModel model_;
   Eigen::Isometry3d T_I_L_;
   double range_sigma_;
+  double bearing_sigma_;
+  LidarLinkBudget budget_;
   bool noiseless_;
   const World& world_;
   const SmokeField& smoke_;

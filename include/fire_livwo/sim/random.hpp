@@ -2,6 +2,7 @@
 /// @file A small, portable random generator (xoshiro256**), so that the same seed gives
 /// byte-identical data on every standard library.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -47,6 +48,30 @@ class Random {
   }
   /// Normal with standard deviation sigma.
   double normal(double sigma) { return sigma * normal(); }
+  /// Gamma-distributed with shape k > 0 and mean 1 (Marsaglia–Tsang 2000; k < 1 by the
+  /// U^(1/k) boost). k = 1 is the exponential law of fully developed speckle; k speckle cells
+  /// averaged give shape k.
+  double gamma_unit_mean(double k) {
+    if (k < 1.0) {
+      const double u = std::max(uniform(), 1e-300);
+      return gamma_unit_mean(k + 1.0) * (k + 1.0) / k * std::pow(u, 1.0 / k);
+    }
+    const double d = k - 1.0 / 3.0;
+    const double c = 1.0 / std::sqrt(9.0 * d);
+    for (;;) {
+      double x, v;
+      do {
+        x = normal();
+        v = 1.0 + c * x;
+      } while (v <= 0.0);
+      v = v * v * v;
+      const double u = uniform();
+      if (u < 1.0 - 0.0331 * x * x * x * x ||
+          std::log(std::max(u, 1e-300)) < 0.5 * x * x + d * (1.0 - v + std::log(v))) {
+        return d * v / k;
+      }
+    }
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

@@ -49,17 +49,36 @@ struct SlipZone {
   double lateral_mps = 0.05;  ///< 1σ of the lateral skid velocity reported under slip [m/s]
 };
 
-/// LiDAR model parameters (Livox AVIA-like non-repetitive rosette).
+/// What a LiDAR reports when a beam yields several detectable echoes (smoke bins, the surface).
+enum class LidarReturnMode {
+  kFirst = 0,      ///< the nearest echo above threshold (Livox driver default)
+  kStrongest = 1,  ///< the echo with the largest received strength
+  kDual = 2,       ///< first and strongest (one point when they coincide)
+};
+
+/// LiDAR model parameters (Livox AVIA-like non-repetitive rosette) and its link budget.
 struct LidarModel {
   double rate_hz = 10.0;               ///< scan rate [Hz]
   int points_per_scan = 10000;         ///< emitted beams per scan [-]
   double fov_horizontal_rad = 1.2287;  ///< full horizontal FOV [rad] (70.4°)
   double fov_vertical_rad = 1.3474;    ///< full vertical FOV [rad] (77.2°)
   int lines = 6;                       ///< laser lines (ring values 0..lines−1) [-]
-  double min_range_m = 0.5;            ///< blind zone [m]
+  double min_range_m = 1.0;            ///< blind zone: nothing is measured closer [m]
   double max_range_m = 200.0;          ///< maximum range [m]
-  double false_return_prob = 0.5;      ///< probability a beam scattered in smoke echoes back [-]
-  double detect_threshold = 2.0e-4;    ///< minimum ρ·t²/r² (r in m) for a wall echo [-]
+  /// Probability that a detected smoke echo is reported (1: all; thins the soft-target echoes
+  /// for sensitivity studies) [-].
+  double false_return_prob = 1.0;
+  /// Minimum received strength ρ·cos θ·ξ(r)·t²/max(r, 1 m)² of an echo: 0.1/190² from the AVIA's
+  /// 190 m range at 10 % reflectivity [-].
+  double detect_threshold = 0.1 / (190.0 * 190.0);
+  double bearing_noise_rad = 8.7266e-4;  ///< 1σ beam direction noise [rad] (0.05°)
+  LidarReturnMode return_mode = LidarReturnMode::kFirst;  ///< which echoes become points
+  double pulse_width_ns = 4.0;  ///< laser pulse length τ: soft-target range bin cτ/2 [ns]
+  double full_overlap_m = 3.0;  ///< near-range overlap ξ rises from 0 at min_range_m to 1 here [m]
+  /// Extinction-to-backscatter (lidar) ratio S of the smoke: β_π = β_L / S [sr].
+  double smoke_lidar_ratio_sr = 1.0e4;
+  /// Shape k of the per-bin gamma fluctuation of a smoke echo (k = 1: exponential speckle) [-].
+  double smoke_fluctuation_shape = 4.0;
 };
 
 /// 4D radar model parameters (Oculii Eagle-like).
@@ -83,11 +102,22 @@ struct CameraModel {
   double ambient = 0.03;       ///< ambient light level [0..1]
 };
 
-/// Wheel odometry model parameters.
+/// Wheel odometry model parameters (a skid-steer base, Husky-class).
 struct WheelModel {
   double rate_hz = 50.0;  ///< output rate [Hz]
   double scale = 1.0;     ///< scale error: measured = scale·true forward speed [-]
   bool yaw_rate = true;   ///< publish a yaw rate
+  double track_m = 0.555;  ///< geometric track (wheel separation) [m]
+  /// The driver's yaw rate is (v_r − v_l)/(multiplier·track); Husky's driver uses 1.5 [-].
+  double driver_track_multiplier = 1.5;
+  /// True effective track B_eff = multiplier·track (wheel-ground slip in turns), mean [-].
+  double effective_track_multiplier = 1.7;
+  double effective_track_variation_pct = 15.0;  ///< amplitude of B_eff's variation along the path
+  double latency_s = 0.02;       ///< stamp − measurement time (not hardware-synchronised) [s]
+  double stamp_jitter_s = 0.002;  ///< 1σ jitter of that latency [s]
+  double slip_bursts_per_100m = 2.0;  ///< short random slip bursts along the path [1/100 m]
+  double slip_burst_length_m = 1.0;   ///< length of one burst [m]
+  double slip_burst_ratio = 0.3;      ///< slip ratio inside a burst [-]
 };
 
 /// IMU model parameters.
@@ -95,6 +125,12 @@ struct ImuModel {
   double rate_hz = 200.0;                                ///< sample rate [Hz]
   Eigen::Vector3d gyro_bias0 = Eigen::Vector3d::Zero();  ///< initial gyro bias [rad/s]
   Eigen::Vector3d acc_bias0 = Eigen::Vector3d::Zero();   ///< initial accelerometer bias [m/s²]
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  ///< per-axis scale-factor error [-]
+  Eigen::Vector3d acc_scale = Eigen::Vector3d::Zero();   ///< per-axis scale-factor error [-]
+  Eigen::Vector3d misalignment_rad = Eigen::Vector3d::Zero();  ///< sensor-axes rotation [rad]
+  double vibration_acc_mps2 = 0.0;    ///< 1σ accelerometer vibration at cruise speed [m/s²]
+  double vibration_gyro_radps = 0.0;  ///< 1σ gyro vibration at cruise speed [rad/s]
+  double vibration_hz = 25.0;         ///< centre of the vibration band [Hz]
 };
 
 /// Robot motion along the centre line.
@@ -106,6 +142,12 @@ struct TrajectoryModel {
   double lateral_offset_m = 0.0;    ///< offset from the centre line, left positive [m]
   double sensor_height_m = 0.6;     ///< IMU height above the floor [m]
   double max_yaw_rate_radps = 0.2;  ///< limit checked at load time [rad/s]
+  /// Teleoperation-like heading wander: amplitude of a smooth lateral weave about the offset [m].
+  double wander_offset_m = 0.25;
+  double wander_wavelength_m = 5.0;  ///< base wavelength of the weave [m]
+  double floor_roll_rad = 0.0175;    ///< floor-following roll amplitude [rad] (1°)
+  double floor_pitch_rad = 0.0087;   ///< floor-following pitch amplitude on top of the grade [rad]
+  double floor_wavelength_m = 3.0;   ///< base wavelength of the floor undulation [m]
   Eigen::Vector3d start_position_m = Eigen::Vector3d::Zero();  ///< centre-line start in G [m]
   double start_heading_rad = 0.0;  ///< initial heading (yaw of the centre line) [rad]
 };

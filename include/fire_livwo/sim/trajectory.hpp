@@ -6,6 +6,7 @@
 
 #include <fire_livwo/sim/centre_line.hpp>
 #include <fire_livwo/sim/scenario.hpp>
+#include <fire_livwo/sim/smooth_wave.hpp>
 
 namespace fire_livwo {
 
@@ -21,8 +22,9 @@ struct TrajectoryState {
 };
 
 /// Motion profile: still, quintic-smooth speed ramp up, cruise, ramp down, still.
-/// The body follows the centre line at a lateral offset and height; yaw is the line's heading,
-/// pitch follows the grade (R_G_I = Rz(ψ)·Ry(−atan γ)), roll is zero.
+/// The body follows the centre line at a lateral offset plus a smooth heading-wander weave and at
+/// a height; yaw is the heading of its horizontal velocity, pitch the grade plus a floor
+/// undulation, roll a floor undulation (R_G_I = Rz(ψ)·Ry(θ)·Rx(φ)); all derivatives analytic.
 class Trajectory {
  public:
   /// Builds the motion for a scenario (the centre line is built from it too).
@@ -42,6 +44,9 @@ class Trajectory {
  private:
   CentreLine line_;
   TrajectoryModel model_;
+  SmoothWave weave_;  // lateral weave d(s) − offset [m]
+  SmoothWave roll_;   // roll φ(s) [rad]
+  SmoothWave pitch_;  // pitch undulation on top of the grade [rad]
   double cruise_s_ = 0.0;  // duration of the cruise phase
   double duration_ = 0.0;
 };
