@@ -44,6 +44,7 @@ struct RunOptions {
   double downsample_m = std::numeric_limits<double>::quiet_NaN();
   int max_points = 0;
   double min_intensity = 0.0;
+  double min_range_m = std::numeric_limits<double>::quiet_NaN();
   bool plain_update = false;  // degeneracy-aware update off (the plain update, for comparison)
   bool map_error_independent = false;  // the map's pose term as independent per-point noise
 };
@@ -88,6 +89,7 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
   if (std::isfinite(o.downsample_m)) c.lidar.downsample_voxel_m = o.downsample_m;
   if (o.max_points > 0) c.lidar.max_update_points = o.max_points;
   c.lidar.min_intensity = o.min_intensity;
+  if (std::isfinite(o.min_range_m)) c.lidar.min_range_m = o.min_range_m;
   c.lidar.degeneracy.enabled = !o.plain_update;
   c.lidar.map_error_common = !o.map_error_independent;
   try {
@@ -199,6 +201,9 @@ void add_run(CLI::App& sub) {
       ->check(CLI::PositiveNumber);
   sub.add_option("--min-intensity", o->min_intensity,
                  "LIO: drop points below this intensity (default 0: keep all)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--min-range", o->min_range_m,
+                 "LIO: drop points closer than this to the LiDAR [m] (default 0.3)")
       ->check(CLI::NonNegativeNumber);
   sub.add_flag("--plain-update", o->plain_update,
                "degeneracy-aware update off: every direction receives the LiDAR information");

@@ -53,7 +53,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
   const Eigen::Vector3d v_R = radar_velocity(x, T_I_R_);
   const double ha = 0.5 * model_.fov_azimuth_rad;
   const double he = 0.5 * model_.fov_elevation_rad;
-  auto emit = [&](const Eigen::Vector3d& p_true_R, double power) {
+  auto emit = [&](const Eigen::Vector3d& p_true_R, double power, std::uint8_t label) {
     // Doppler of a static point: range rate = −u·v_R (positive receding), then noise.
     const double r = p_true_R.norm();
     const Eigen::Vector3d u = p_true_R / r;
@@ -74,6 +74,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
                 .cast<float>();
     p.doppler = static_cast<float>(doppler);
     p.power = static_cast<float>(power);
+    p.label = label;
     out.points.push_back(p);
   };
   for (int i = 0; i < model_.rays_per_scan; ++i) {
@@ -91,7 +92,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
     const double snr = snr_db(rcs, cos_i, hit.range);
     const double p_det = std::min(1.0, model_.detect_prob * rcs * (0.3 + 0.7 * cos_i));
     if (snr < 5.0 || pick >= p_det) continue;
-    emit(hit.range * d_R, snr);
+    emit(hit.range * d_R, snr, 0);
     ++st.detections;
     // Multipath: a specular bounce off the surface reaching a second surface appears as a static
     // mirror image behind the first one, at range r₁ + r₂ along the original direction.
@@ -101,7 +102,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
       const double remaining = model_.max_range_m - hit.range;
       if (remaining > 0.5 && world_.intersect(hit.point + 1e-3 * hit.normal, d2, remaining, hit2)) {
         const double apparent = hit.range + hit2.range;
-        emit(apparent * d_R, snr_db(rcs_factor(hit2.material), 1.0, apparent) - 6.0);
+        emit(apparent * d_R, snr_db(rcs_factor(hit2.material), 1.0, apparent) - 6.0, 2);
         ++st.ghosts;
       }
     }
@@ -117,6 +118,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
                   .cast<float>();
       p.doppler = static_cast<float>(rng_.uniform(-2.0, 2.0));
       p.power = static_cast<float>(rng_.uniform(3.0, 8.0));
+      p.label = 3;  // false alarm
       out.points.push_back(p);
       ++st.false_alarms;
     }

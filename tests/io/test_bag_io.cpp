@@ -82,6 +82,7 @@ void expect_equal(const Measurement& a, const Measurement& b, std::size_t i) {
         ASSERT_TRUE(same_bits(p.intensity, q.intensity)) << i << " point " << k;
         ASSERT_TRUE(same_bits(p.time_offset, q.time_offset)) << i << " point " << k;
         ASSERT_EQ(p.ring, q.ring) << i << " point " << k;
+        ASSERT_EQ(p.label, q.label) << i << " point " << k;
       }
       break;
     }
@@ -97,6 +98,7 @@ void expect_equal(const Measurement& a, const Measurement& b, std::size_t i) {
             << i << " point " << k;
         ASSERT_TRUE(same_bits(p.doppler, q.doppler)) << i << " point " << k;
         ASSERT_TRUE(same_bits(p.power, q.power)) << i << " point " << k;
+        ASSERT_EQ(p.label, q.label) << i << " point " << k;
       }
       break;
     }

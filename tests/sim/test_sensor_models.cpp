@@ -238,13 +238,20 @@ TEST(Radar, NoisyScanIsSparseWithFalseAlarmsAndGhosts) {
   const Trajectory traj(sc);
   const World world(sc);
   RadarSimulator radar(sc, world);
-  int points = 0, ghosts = 0, alarms = 0;
+  int points = 0, ghosts = 0, alarms = 0, labelled_ghosts = 0, labelled_alarms = 0;
   for (int k = 0; k < 20; ++k) {
     RadarScanStats st;
-    points += static_cast<int>(radar.scan(traj.at(30.0 + k * 0.08), &st).points.size());
+    const RadarScan scan = radar.scan(traj.at(30.0 + k * 0.08), &st);
+    points += static_cast<int>(scan.points.size());
     ghosts += st.ghosts;
     alarms += st.false_alarms;
+    for (const RadarPoint& p : scan.points) {
+      labelled_ghosts += p.label == 2;
+      labelled_alarms += p.label == 3;
+    }
   }
+  EXPECT_EQ(labelled_ghosts, ghosts);  // the label field is the ground truth of each point
+  EXPECT_EQ(labelled_alarms, alarms);
   EXPECT_GT(points / 20, 30);
   EXPECT_LT(points / 20, 600);
   EXPECT_GT(ghosts, 0);
