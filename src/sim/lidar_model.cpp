@@ -117,8 +117,8 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     if (!noiseless_ && bearing_sigma_ > 0.0) {
       const Eigen::Vector3d e1 = d_L.unitOrthogonal();
       const Eigen::Vector3d e2 = d_L.cross(e1);
-      d_meas = (d_L + rng_.normal(bearing_sigma_) * e1 + rng_.normal(bearing_sigma_) * e2)
-                   .normalized();
+      d_meas =
+          (d_L + rng_.normal(bearing_sigma_) * e1 + rng_.normal(bearing_sigma_) * e2).normalized();
     }
     for (const LidarEcho* e : picked) {
       if (!e) continue;

@@ -31,7 +31,8 @@ WheelSimulator::WheelSimulator(const Scenario& scenario)
     }
   }
   if (!noiseless_) {
-    track_wave_ = SmoothWave(model_.effective_track_variation_pct / 100.0, 20.0, scenario.seed, 105);
+    track_wave_ =
+        SmoothWave(model_.effective_track_variation_pct / 100.0, 20.0, scenario.seed, 105);
   }
 }
 
@@ -86,8 +87,8 @@ WheelTwist WheelSimulator::measure(const TrajectoryState& x) {
   w.v_W.z() = 0.0;
   if (model_.yaw_rate) {
     const double driver_track = model_.driver_track_multiplier * model_.track_m;
-    w.yaw_rate = (v_right - v_left) / driver_track +
-                 (noiseless_ || !moving ? 0.0 : rng_.normal(yaw_sigma_));
+    w.yaw_rate =
+        (v_right - v_left) / driver_track + (noiseless_ || !moving ? 0.0 : rng_.normal(yaw_sigma_));
   }
   return w;
 }

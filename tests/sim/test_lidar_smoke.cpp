@@ -23,14 +23,16 @@ struct SmokeRun {
   std::vector<double> coal_intensity;  // wall points off the coal walls (material kWall)
 };
 
-SmokeRun run_in_smoke(double visibility_m, int scans, LidarReturnMode mode = LidarReturnMode::kFirst,
-                      std::uint64_t seed = 7) {
+SmokeRun run_in_smoke(double visibility_m, int scans,
+                      LidarReturnMode mode = LidarReturnMode::kFirst, std::uint64_t seed = 7) {
   Scenario sc = resolve_scenario("smoke");
   sc.seed = seed;
   sc.lidar.return_mode = mode;
   sc.lidar.points_per_scan = 4000;
-  if (const char* e = std::getenv("FIRE_LIVWO_SMOKE_S")) sc.lidar.smoke_lidar_ratio_sr = std::atof(e);
-  if (const char* e = std::getenv("FIRE_LIVWO_SMOKE_K")) sc.lidar.smoke_fluctuation_shape = std::atof(e);
+  if (const char* e = std::getenv("FIRE_LIVWO_SMOKE_S"))
+    sc.lidar.smoke_lidar_ratio_sr = std::atof(e);
+  if (const char* e = std::getenv("FIRE_LIVWO_SMOKE_K"))
+    sc.lidar.smoke_fluctuation_shape = std::atof(e);
   if (const char* e = std::getenv("FIRE_LIVWO_OVERLAP")) sc.lidar.full_overlap_m = std::atof(e);
   sc.smoke.clear();
   const Trajectory traj(sc);
@@ -44,7 +46,8 @@ SmokeRun run_in_smoke(double visibility_m, int scans, LidarReturnMode mode = Lid
   for (int k = 0; k < scans; ++k) {
     const double t = t0 + 0.1 * k;
     LidarScanStats st;
-    const LidarScan scan = lidar.scan(t, [&traj](double tt) { return traj.at(tt); }, &st);
+    const LidarScan scan = lidar.scan(
+        t, [&traj](double tt) { return traj.at(tt); }, &st);
     out.beams += st.beams;
     for (const LidarPoint& p : scan.points) {
       const double r = p.p_L.cast<double>().norm();
@@ -84,12 +87,14 @@ double quantile(std::vector<double> v, double q) {
 
 /// FIRE_LIVWO_PRINT_CALIBRATION=1 prints the table of docs/simulator.md.
 TEST(LidarSmoke, CalibrationTable) {
-  if (!std::getenv("FIRE_LIVWO_PRINT_CALIBRATION")) GTEST_SKIP() << "set FIRE_LIVWO_PRINT_CALIBRATION=1";
+  if (!std::getenv("FIRE_LIVWO_PRINT_CALIBRATION"))
+    GTEST_SKIP() << "set FIRE_LIVWO_PRINT_CALIBRATION=1";
   for (double V : {0.0, 100.0, 60.0, 30.0, 20.0, 10.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
     const SmokeRun r = run_in_smoke(V, 5);
     std::printf(
         "V %6.1f  smoke %5.1f %%  wall %5.1f %%  smoke r q10/50/90 %.2f %.2f %.2f  frac r<3 %.2f  "
-        "I smoke q50/q90 %.1f %.1f  wall I q10/50 %.1f %.1f  coal I q10/50 %.1f %.1f  wall r q90 %.1f coal n %zu\n",
+        "I smoke q50/q90 %.1f %.1f  wall I q10/50 %.1f %.1f  coal I q10/50 %.1f %.1f  wall r q90 "
+        "%.1f coal n %zu\n",
         V, 100.0 * r.smoke / r.beams, 100.0 * r.wall / r.beams, quantile(r.smoke_range, 0.1),
         quantile(r.smoke_range, 0.5), quantile(r.smoke_range, 0.9),
         1.0 - fraction_below(r.smoke_range, 1.0) - (1.0 - fraction_below(r.smoke_range, 3.0)),
@@ -99,7 +104,6 @@ TEST(LidarSmoke, CalibrationTable) {
         quantile(r.wall_range, 0.9), r.coal_intensity.size());
   }
 }
-
 
 TEST(LidarSmoke, SameSeedSameScanWithLabels) {
   const SmokeRun a = run_in_smoke(10.0, 2), b = run_in_smoke(10.0, 2);
@@ -164,8 +168,8 @@ TEST(LidarSmoke, SmokeAndCoalOverlapInIntensityAndRange) {
   EXPECT_LE(gate, 1.0);
   // A range cut at 3 m that removes the smoke also removes the near coal and floor.
   EXPECT_GT(fraction_below(r.wall_range, 3.0), 0.25);
-  std::printf("V 6: smoke I<1 %.3f, coal I<1 %.3f, coal q10 %.1f, walls r<3 %.3f\n",
-              smoke_below_1, coal_below_1, gate, fraction_below(r.wall_range, 3.0));
+  std::printf("V 6: smoke I<1 %.3f, coal I<1 %.3f, coal q10 %.1f, walls r<3 %.3f\n", smoke_below_1,
+              coal_below_1, gate, fraction_below(r.wall_range, 3.0));
 }
 
 TEST(LidarSmoke, StrongestModeKeepsTheWallWhereItOutshinesTheSmoke) {

@@ -294,7 +294,8 @@ TEST(Wheel, SkidSteerYawErrorLatencyAndBursts) {
     const double wz = x.omega_I.z();
     const double meas = *wheel.measure(x).yaw_rate;
     num += meas * wz, den += wz * wz;
-    const double b = wheel.effective_track_m(x.s) / (sc.wheel.driver_track_multiplier * sc.wheel.track_m);
+    const double b =
+        wheel.effective_track_m(x.s) / (sc.wheel.driver_track_multiplier * sc.wheel.track_m);
     lo = std::min(lo, b), hi = std::max(hi, b);
   }
   const double gain = num / den;  // least-squares yaw gain of the encoders

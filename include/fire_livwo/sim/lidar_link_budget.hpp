@@ -28,8 +28,8 @@ enum class PointLabel : std::uint8_t {
 
 /// One detectable echo along a beam.
 struct LidarEcho {
-  double range_m = 0.0;   ///< distance along the beam [m]
-  double strength = 0.0;  ///< received strength q (units of the hard-target equation) [-]
+  double range_m = 0.0;       ///< distance along the beam [m]
+  double strength = 0.0;      ///< received strength q (units of the hard-target equation) [-]
   double reflectivity = 0.0;  ///< apparent reflectivity the sensor reports: q·max(r,1)²/ξ(r) [-]
   PointLabel label = PointLabel::kSurface;  ///< surface or smoke
 };

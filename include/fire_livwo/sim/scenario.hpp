@@ -104,16 +104,16 @@ struct CameraModel {
 
 /// Wheel odometry model parameters (a skid-steer base, Husky-class).
 struct WheelModel {
-  double rate_hz = 50.0;  ///< output rate [Hz]
-  double scale = 1.0;     ///< scale error: measured = scale·true forward speed [-]
-  bool yaw_rate = true;   ///< publish a yaw rate
+  double rate_hz = 50.0;   ///< output rate [Hz]
+  double scale = 1.0;      ///< scale error: measured = scale·true forward speed [-]
+  bool yaw_rate = true;    ///< publish a yaw rate
   double track_m = 0.555;  ///< geometric track (wheel separation) [m]
   /// The driver's yaw rate is (v_r − v_l)/(multiplier·track); Husky's driver uses 1.5 [-].
   double driver_track_multiplier = 1.5;
   /// True effective track B_eff = multiplier·track (wheel-ground slip in turns), mean [-].
   double effective_track_multiplier = 1.7;
   double effective_track_variation_pct = 15.0;  ///< amplitude of B_eff's variation along the path
-  double latency_s = 0.02;       ///< stamp − measurement time (not hardware-synchronised) [s]
+  double latency_s = 0.02;        ///< stamp − measurement time (not hardware-synchronised) [s]
   double stamp_jitter_s = 0.002;  ///< 1σ jitter of that latency [s]
   double slip_bursts_per_100m = 2.0;  ///< short random slip bursts along the path [1/100 m]
   double slip_burst_length_m = 1.0;   ///< length of one burst [m]

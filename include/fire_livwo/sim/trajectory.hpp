@@ -44,9 +44,9 @@ class Trajectory {
  private:
   CentreLine line_;
   TrajectoryModel model_;
-  SmoothWave weave_;  // lateral weave d(s) − offset [m]
-  SmoothWave roll_;   // roll φ(s) [rad]
-  SmoothWave pitch_;  // pitch undulation on top of the grade [rad]
+  SmoothWave weave_;       // lateral weave d(s) − offset [m]
+  SmoothWave roll_;        // roll φ(s) [rad]
+  SmoothWave pitch_;       // pitch undulation on top of the grade [rad]
   double cruise_s_ = 0.0;  // duration of the cruise phase
   double duration_ = 0.0;
 };
