@@ -86,8 +86,8 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     }
     // Smoke as a soft target in range bins before the surface.
     SmokeEchoes smoke = budget_.smoke(smoke_, s0, ds_per_m, surface_range, first_only, rng_);
-    if (model_.false_return_prob < 1.0) {
-      if (smoke.first && rng_.uniform() >= model_.false_return_prob) smoke = SmokeEchoes{};
+    if (model_.smoke_echo_report_prob < 1.0) {
+      if (smoke.first && rng_.uniform() >= model_.smoke_echo_report_prob) smoke = SmokeEchoes{};
     }
     // Return selection: first, strongest, or both (one point when they coincide).
     std::array<const LidarEcho*, 2> picked{nullptr, nullptr};

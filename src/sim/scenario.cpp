@@ -70,6 +70,12 @@ void check_zone(const YamlMap& s, double start_m, double end_m) {
   }
 }
 
+/// A key that no longer exists (or changed meaning): an error naming it and what replaces it.
+void reject_removed(YamlMap& s, const std::string& key, const std::string& why) {
+  const YAML::Node n = s.optional(key);
+  if (n && !n.IsNull()) s.fail(s.key_path(key), io_detail::yaml_text(n), why);
+}
+
 void parse_tunnel(YamlMap s, Scenario& sc) {
   sc.width_m = s.number("width_m", Range{1.0, 30.0});
   sc.wall_height_m = s.number("wall_height_m", Range{0.5, 20.0});
@@ -184,7 +190,11 @@ void parse_lidar(YamlMap s, Scenario& sc) {
   cal.noise.lidar_range_m = s.number_or("range_noise_m", 0.02, Range{0.0, 1.0});
   l.bearing_noise_rad = s.number_or("bearing_noise_deg", 0.05, Range{0.0, 5.0}) * kDeg;
   cal.noise.lidar_bearing_rad = l.bearing_noise_rad;
-  l.false_return_prob = s.number_or("false_return_prob", 1.0, Range{0.0, 1.0});
+  reject_removed(s, "false_return_prob",
+                 "was renamed lidar.smoke_echo_report_prob with another meaning (issue 8): the "
+                 "probability that a detected smoke echo is reported (default 1); smoke echoes "
+                 "now follow from the link budget");
+  l.smoke_echo_report_prob = s.number_or("smoke_echo_report_prob", 1.0, Range{0.0, 1.0});
   l.detect_threshold = s.number_or("detect_threshold", 0.1 / (190.0 * 190.0), Range{0.0, 1.0});
   l.return_mode = optional_choice<LidarReturnMode>(s, "return_mode", LidarReturnMode::kFirst,
                                                    {{"first", LidarReturnMode::kFirst},

@@ -121,6 +121,17 @@ TEST(Scenario, UnknownKeyAndWrongTypeNameKeyPathAndValue) {
   EXPECT_NE(e.find("'name' = '[a, b]': must be a string"), std::string::npos) << e;
 }
 
+TEST(Scenario, RenamedKeyNamesTheOldAndTheNewKey) {
+  // lidar.false_return_prob changed meaning with issue 8: an error naming both keys, not a
+  // silent reinterpretation.
+  const std::string e = error_of(std::string(kMinimal) + "lidar: {false_return_prob: 0.5}\n");
+  EXPECT_NE(e.find("test.yaml: key 'lidar.false_return_prob' = '0.5'"), std::string::npos) << e;
+  EXPECT_NE(e.find("lidar.smoke_echo_report_prob"), std::string::npos) << e;
+  const Scenario sc =
+      parse_scenario_yaml(std::string(kMinimal) + "lidar: {smoke_echo_report_prob: 0.5}\n");
+  EXPECT_DOUBLE_EQ(sc.lidar.smoke_echo_report_prob, 0.5);
+}
+
 TEST(Scenario, BadTextureAndUnknownBuiltin) {
   std::string y = kMinimal;
   y.replace(y.find("texture: rich"), 13, "texture: shiny");

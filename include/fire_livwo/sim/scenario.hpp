@@ -66,8 +66,8 @@ struct LidarModel {
   double min_range_m = 1.0;            ///< blind zone: nothing is measured closer [m]
   double max_range_m = 200.0;          ///< maximum range [m]
   /// Probability that a detected smoke echo is reported (1: all; thins the soft-target echoes
-  /// for sensitivity studies) [-].
-  double false_return_prob = 1.0;
+  /// for sensitivity studies) [-]. Was `false_return_prob` (another meaning) before issue 8.
+  double smoke_echo_report_prob = 1.0;
   /// Minimum received strength ρ·cos θ·ξ(r)·t²/max(r, 1 m)² of an echo: 0.1/190² from the AVIA's
   /// 190 m range at 10 % reflectivity [-].
   double detect_threshold = 0.1 / (190.0 * 190.0);
