@@ -2,7 +2,9 @@
 #  Tunnel1 (0-95 m): feature-rich (pillars, niches, pipe, cable tray, roof bolts, a side gallery),
 #                    dense smoke over tens of metres near its start (densest at 25 m).
 #  Tunnel2 (95-135 m): smoke-free, feature-sparse, weak texture, one bend.
-#  Tunnel3 (135-280 m): long, straight, smooth, repetitive corridor (geometric degeneracy).
+#  Tunnel3 (135-280 m): long, smooth, repetitive corridor (geometric degeneracy): 100 m straight,
+#                    then a gentle 12° bend in which the route stops; the tunnel goes on 60 m,
+#                    so its end wall stays hidden behind the bend and out of the LIO's reach.
 name: mine
 seed: 20240611
 control_points: 20
@@ -10,6 +12,7 @@ tunnel:
   width_m: 4.6
   wall_height_m: 2.3
   arch_height_m: 1.1
+  end_extension_m: 60  # the route stops in the final bend, 60 m before the end wall
 sections:
   - {name: Tunnel1, length_m: 30, turn_deg: 0, grade_pct: 1.5, texture: rich, roughness_m: 0.08,
      pillars_per_100m: 12, niches_per_100m: 6, roof_bolt_spacing_m: 1.2, pipe: true, cable_tray: true}
@@ -20,7 +23,9 @@ sections:
      pillars_per_100m: 10, niches_per_100m: 5, roof_bolt_spacing_m: 1.2, pipe: true, cable_tray: true}
   - {name: Tunnel2, length_m: 40, turn_deg: -25, grade_pct: -1.0, texture: weak, roughness_m: 0.03,
      pillars_per_100m: 2, cable_tray: true}
-  - {name: Tunnel3, length_m: 145, turn_deg: 0, grade_pct: 0.0, texture: repetitive,
+  - {name: Tunnel3, length_m: 100, turn_deg: 0, grade_pct: 0.0, texture: repetitive,
+     roughness_m: 0.004, roof_bolt_spacing_m: 1.0}
+  - {name: Tunnel3, length_m: 45, turn_deg: 12, grade_pct: 0.0, texture: repetitive,
      roughness_m: 0.004, roof_bolt_spacing_m: 1.0}
 smoke:
   - {start_m: 6, peak_m: 25, end_m: 48, beta_per_m: 1.0, airlight: 0.75, lidar_beta_factor: 0.6}

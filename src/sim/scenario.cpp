@@ -80,6 +80,7 @@ void parse_tunnel(YamlMap s, Scenario& sc) {
   sc.width_m = s.number("width_m", Range{1.0, 30.0});
   sc.wall_height_m = s.number("wall_height_m", Range{0.5, 20.0});
   sc.arch_height_m = s.number("arch_height_m", Range{0.0, 15.0});
+  sc.end_extension_m = s.number_or("end_extension_m", 4.0, Range{1.0, 1000.0});
   s.finish();
 }
 
@@ -97,6 +98,8 @@ TunnelSection parse_section(YamlMap s, std::size_t i) {
   ts.niches_per_100m = s.number_or("niches_per_100m", 0.0, Range{0.0, 30.0});
   ts.galleries_per_100m = s.number_or("galleries_per_100m", 0.0, Range{0.0, 10.0});
   ts.roof_bolt_spacing_m = s.number_or("roof_bolt_spacing_m", 0.0, Range{0.0, 50.0});
+  ts.roof_bolt_plate_thickness_m =
+      s.number_or("roof_bolt_plate_thickness_m", 0.01, Range{0.001, 0.2});
   ts.pipe = s.boolean_or("pipe", false);
   ts.cable_tray = s.boolean_or("cable_tray", false);
   s.finish();

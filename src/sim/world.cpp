@@ -88,7 +88,7 @@ void TriangleMesh::add_box(const Eigen::Vector3d& centre, const Eigen::Matrix3d&
 namespace {
 
 constexpr double kRingStep = 0.25;  // spacing of the tunnel cross-section rings [m]
-constexpr double kEndMargin = 4.0;  // tunnel continues this far beyond both path ends [m]
+constexpr double kEndMargin = 4.0;  // tunnel continues this far behind the route's start [m]
 
 /// One point of the cross-section profile: lateral y (left +), height z, material, which wall.
 struct ProfilePoint {
@@ -169,7 +169,8 @@ TriangleMesh build_tunnel_mesh(const Scenario& sc, const CentreLine& line,
 
   // --- ring positions: regular grid plus sharp recess edges -------------------------------
   std::vector<double> ring_s;
-  for (double s = -kEndMargin; s <= L + kEndMargin + 1e-9; s += kRingStep) ring_s.push_back(s);
+  const double end_s = L + sc.end_extension_m;  // the far end wall
+  for (double s = -kEndMargin; s <= end_s + 1e-9; s += kRingStep) ring_s.push_back(s);
   for (const auto& r : recesses) {
     for (double e : {r.s0 - 0.02, r.s0, r.s1, r.s1 + 0.02}) ring_s.push_back(e);
   }
@@ -213,7 +214,7 @@ TriangleMesh build_tunnel_mesh(const Scenario& sc, const CentreLine& line,
     prev_first = first;
   }
   // End walls: flat caps closing the tunnel at both margins.
-  for (double s_end : {-kEndMargin, L + kEndMargin}) {
+  for (double s_end : {-kEndMargin, end_s}) {
     const CentreLinePoint c = line.at(s_end);
     const Eigen::Vector3d centre = c.c + Eigen::Vector3d(0, 0, 0.5 * sc.wall_height_m);
     Eigen::Matrix3d axes;
@@ -273,12 +274,25 @@ TriangleMesh build_tunnel_mesh(const Scenario& sc, const CentreLine& line,
     if (sec.roof_bolt_spacing_m > 0.0) {
       for (double s = s0 + 0.5 * sec.roof_bolt_spacing_m; s < s1; s += sec.roof_bolt_spacing_m) {
         const auto [c, axes] = frame_at(s);
+        // Plates (16 × 16 cm, `roof_bolt_plate_thickness_m` thick) lie flat on the arch: their
+        // face protrudes by the thickness below the deepest roof relief.
+        const double t = sec.roof_bolt_plate_thickness_m;
         for (double phi : {M_PI / 3.0, M_PI / 2.0, 2.0 * M_PI / 3.0}) {
           const double y = hw * std::cos(phi);
-          const double z =
-              sc.wall_height_m + sc.arch_height_m * std::sin(phi) - 0.03 - sec.roughness_m;
-          mesh.add_box(c.c + axes * Eigen::Vector3d(0, y, z), axes,
-                       Eigen::Vector3d(0.08, 0.08, 0.04), s, Material::kRoofBolt, sec.texture);
+          const double z = sc.wall_height_m + sc.arch_height_m * std::sin(phi);
+          // Outward normal of the elliptic arch (y/hw)² + ((z − h)/a)² = 1 at φ.
+          const Eigen::Vector2d n_yz =
+              Eigen::Vector2d(std::cos(phi) / hw, std::sin(phi) / std::max(sc.arch_height_m, 1e-3))
+                  .normalized();
+          const Eigen::Vector3d n = n_yz.x() * axes.col(1) + n_yz.y() * axes.col(2);
+          Eigen::Matrix3d plate;
+          plate.col(0) = axes.col(0);
+          plate.col(2) = n;
+          plate.col(1) = n.cross(axes.col(0));
+          const double inset = sec.roughness_m + 0.5 * t - 0.005;  // 5 mm inside the rock
+          mesh.add_box(c.c + axes * Eigen::Vector3d(0, y, z) - inset * n, plate,
+                       Eigen::Vector3d(0.08, 0.08, 0.5 * t + 0.005), s, Material::kRoofBolt,
+                       sec.texture);
         }
         items.push_back({Material::kRoofBolt, s, 0.16, "roof_bolt"});
       }

@@ -27,8 +27,9 @@ struct TunnelSection {
   double niches_per_100m = 0.0;              ///< wall niches (recesses ~1.5 m) [1/100 m]
   double galleries_per_100m = 0.0;           ///< side galleries (recesses ~6 m deep) [1/100 m]
   double roof_bolt_spacing_m = 0.0;  ///< roof-bolt plate spacing along the path, 0 = none [m]
-  bool pipe = false;                 ///< a pipe along the left wall
-  bool cable_tray = false;           ///< a cable tray along the right wall
+  double roof_bolt_plate_thickness_m = 0.01;  ///< how far a plate protrudes from the roof [m]
+  bool pipe = false;                          ///< a pipe along the left wall
+  bool cable_tray = false;                    ///< a cable tray along the right wall
 };
 
 /// A smoke zone along the path: β rises smoothly from 0 to its peak and back (paper eq. (13)).
@@ -154,11 +155,13 @@ struct TrajectoryModel {
 
 /// A full scenario.
 struct Scenario {
-  std::string name;                     ///< scenario name
-  std::uint64_t seed = 1;               ///< random seed (same seed → same data)
-  double width_m = 4.5;                 ///< tunnel floor width [m]
-  double wall_height_m = 2.2;           ///< height of the vertical side walls [m]
-  double arch_height_m = 1.0;           ///< rise of the roof arch above the walls [m]
+  std::string name;            ///< scenario name
+  std::uint64_t seed = 1;      ///< random seed (same seed → same data)
+  double width_m = 4.5;        ///< tunnel floor width [m]
+  double wall_height_m = 2.2;  ///< height of the vertical side walls [m]
+  double arch_height_m = 1.0;  ///< rise of the roof arch above the walls [m]
+  /// How far the tunnel continues beyond the route's end before its end wall [m].
+  double end_extension_m = 4.0;
   std::vector<TunnelSection> sections;  ///< centre line, in order
   std::vector<SmokeZone> smoke;         ///< smoke zones
   std::vector<SlipZone> slip;           ///< wheel-slip zones
