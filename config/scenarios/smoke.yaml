@@ -9,5 +9,4 @@ smoke:
   - {start_m: 8, peak_m: 15, end_m: 22, beta_per_m: 1.0, airlight: 0.75}
 trajectory: {speed_mps: 0.3, accel_time_s: 2, still_start_s: 1, still_end_s: 0.5, sensor_height_m: 0.6}
 lidar: {points_per_scan: 3000}
-radar: {rays_per_scan: 800}
 camera: {width_px: 160, height_px: 128}

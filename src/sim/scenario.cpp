@@ -224,14 +224,34 @@ void parse_lidar(YamlMap s, Scenario& sc) {
 void parse_radar(YamlMap s, Scenario& sc) {
   Calibration& cal = sc.calibration;
   auto& r = sc.radar;
+  reject_removed(s, "rays_per_scan",
+                 "was removed (issue 8): detections come from persistent scatterers, see "
+                 "radar.scatterers_per_m2 and radar.metal_scatterers_per_m2");
+  reject_removed(s, "detect_prob",
+                 "was removed (issue 8): detection follows the radar equation, see "
+                 "radar.snr_1m2_at_1m_db and radar.snr_threshold_db");
+  reject_removed(s, "multipath_prob",
+                 "was removed (issue 8): ghosts follow from the mirror geometry, see "
+                 "radar.multipath_loss_smooth_db and radar.multipath_loss_rough_db");
   r.rate_hz = s.number_or("rate_hz", 12.5, Range{1.0, 50.0});
-  r.rays_per_scan = s.integer_or("rays_per_scan", 1500, 1, 200000);
   r.fov_azimuth_rad = s.number_or("fov_azimuth_deg", 120.0, Range{1.0, 180.0}) * kDeg;
-  r.fov_elevation_rad = s.number_or("fov_elevation_deg", 30.0, Range{1.0, 180.0}) * kDeg;
-  r.max_range_m = s.number_or("max_range_m", 80.0, Range{1.0, 1000.0});
-  r.detect_prob = s.number_or("detect_prob", 0.15, Range{0.0, 1.0});
+  r.fov_elevation_rad = s.number_or("fov_elevation_deg", 40.0, Range{1.0, 180.0}) * kDeg;
+  r.max_range_m = s.number_or("max_range_m", 120.0, Range{1.0, 1000.0});
+  r.snr_1m2_at_1m_db = s.number_or("snr_1m2_at_1m_db", 105.0, Range{0.0, 300.0});
+  r.snr_threshold_db = s.number_or("snr_threshold_db", 12.0, Range{-20.0, 100.0});
+  r.scatterers_per_m2 = s.number_or("scatterers_per_m2", 1.0, Range{0.0, 1000.0});
+  r.metal_scatterers_per_m2 = s.number_or("metal_scatterers_per_m2", 5.0, Range{0.0, 1000.0});
+  r.rcs_spread_db = s.number_or("rcs_spread_db", 5.0, Range{0.0, 30.0});
+  r.fluctuation_length_m = s.number_or("fluctuation_length_m", 0.3, Range{1e-3, 1e3, true});
+  r.multipath_loss_smooth_db = s.number_or("multipath_loss_smooth_db", 14.0, Range{0.0, 200.0});
+  r.multipath_loss_rough_db = s.number_or("multipath_loss_rough_db", 12.0, Range{0.0, 200.0});
+  r.bistatic_loss_db = s.number_or("bistatic_loss_db", 15.0, Range{0.0, 200.0});
+  r.dynamic_range_db = s.number_or("dynamic_range_db", 20.0, Range{0.0, 200.0});
   r.false_alarms_per_scan = s.integer_or("false_alarms_per_scan", 5, 0, 10000);
-  r.multipath_prob = s.number_or("multipath_prob", 0.03, Range{0.0, 1.0});
+  r.range_step_m = s.number_or("range_step_m", 0.1, Range{0.0, 10.0});
+  r.doppler_step_mps = s.number_or("doppler_step_mps", 0.05, Range{0.0, 10.0});
+  r.angle_step_rad = s.number_or("angle_step_deg", 0.125, Range{0.0, 10.0}) * kDeg;
+  r.doppler_scale_error = s.number_or("doppler_scale_error_pct", 0.3, Range{-20.0, 20.0}) / 100.0;
   cal.noise.radar_range_m = s.number_or("range_noise_m", 0.05, Range{0.0, 5.0});
   cal.noise.radar_azimuth_rad = s.number_or("azimuth_noise_deg", 0.5, Range{0.0, 20.0}) * kDeg;
   cal.noise.radar_elevation_rad = s.number_or("elevation_noise_deg", 1.0, Range{0.0, 20.0}) * kDeg;

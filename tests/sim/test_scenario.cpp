@@ -132,6 +132,16 @@ TEST(Scenario, RenamedKeyNamesTheOldAndTheNewKey) {
   EXPECT_DOUBLE_EQ(sc.lidar.smoke_echo_report_prob, 0.5);
 }
 
+TEST(Scenario, RemovedRadarKeysNameTheirReplacements) {
+  std::string e = error_of(std::string(kMinimal) + "radar: {rays_per_scan: 800}\n");
+  EXPECT_NE(e.find("'radar.rays_per_scan' = '800': was removed"), std::string::npos) << e;
+  EXPECT_NE(e.find("radar.scatterers_per_m2"), std::string::npos) << e;
+  e = error_of(std::string(kMinimal) + "radar: {multipath_prob: 0.03}\n");
+  EXPECT_NE(e.find("radar.multipath_loss_smooth_db"), std::string::npos) << e;
+  e = error_of(std::string(kMinimal) + "radar: {detect_prob: 0.15}\n");
+  EXPECT_NE(e.find("radar.snr_threshold_db"), std::string::npos) << e;
+}
+
 TEST(Scenario, BadTextureAndUnknownBuiltin) {
   std::string y = kMinimal;
   y.replace(y.find("texture: rich"), 13, "texture: shiny");

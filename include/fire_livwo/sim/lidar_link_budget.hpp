@@ -12,19 +12,12 @@
 #include <cstdint>
 #include <optional>
 
+#include <fire_livwo/sim/point_label.hpp>
 #include <fire_livwo/sim/random.hpp>
 #include <fire_livwo/sim/scenario.hpp>
 #include <fire_livwo/sim/smoke_field.hpp>
 
 namespace fire_livwo {
-
-/// Ground-truth class of a simulated point (the `label` field of LiDAR and radar points).
-enum class PointLabel : std::uint8_t {
-  kSurface = 0,     ///< a real surface
-  kSmoke = 1,       ///< a LiDAR echo off smoke particles
-  kGhost = 2,       ///< a radar multipath ghost
-  kFalseAlarm = 3,  ///< a radar false alarm
-};
 
 /// One detectable echo along a beam.
 struct LidarEcho {

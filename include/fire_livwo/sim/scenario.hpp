@@ -82,16 +82,32 @@ struct LidarModel {
   double smoke_fluctuation_shape = 4.0;
 };
 
-/// 4D radar model parameters (Oculii Eagle-like).
+/// 4D radar model parameters (Oculii Eagle-like): persistent scatterers and a radar equation.
 struct RadarModel {
   double rate_hz = 12.5;              ///< scan rate [Hz]
-  int rays_per_scan = 1500;           ///< probing rays per scan (detections are fewer) [-]
   double fov_azimuth_rad = 2.0944;    ///< full azimuth FOV [rad] (120°)
-  double fov_elevation_rad = 0.5236;  ///< full elevation FOV [rad] (30°)
-  double max_range_m = 80.0;          ///< maximum range [m]
-  double detect_prob = 0.15;          ///< detection probability of a strong wall return [-]
-  int false_alarms_per_scan = 5;      ///< uniformly spread false alarms [-]
-  double multipath_prob = 0.03;       ///< probability a detection has a mirrored ghost [-]
+  double fov_elevation_rad = 0.6981;  ///< full elevation FOV [rad] (40°, Eagle user's manual)
+  double max_range_m = 120.0;         ///< maximum reported range [m]
+  /// Radar-equation constant: SNR of a 1 m² target at 1 m on boresight [dB].
+  double snr_1m2_at_1m_db = 105.0;
+  double snr_threshold_db = 12.0;  ///< detection threshold on the SNR (CFAR) [dB]
+  double scatterers_per_m2 = 1.0;  ///< persistent scatterers per m² of rock, floor, shotcrete
+  double metal_scatterers_per_m2 = 5.0;  ///< the same on metal clutter (pillars, pipe, bolts)
+  double rcs_spread_db = 5.0;            ///< 1σ log-normal spread of the scatterers' RCS [dB]
+  /// Radar travel over which a scatterer's power fluctuation decorrelates [m].
+  double fluctuation_length_m = 0.3;
+  double multipath_loss_smooth_db = 14.0;  ///< loss per specular bounce off a smooth wall [dB]
+  double multipath_loss_rough_db = 12.0;   ///< loss per bounce off rough rock or the floor [dB]
+  /// Extra loss of a single-bounce path: a scatterer's bistatic return is weaker than its
+  /// backscatter [dB].
+  double bistatic_loss_db = 15.0;
+  /// Returns more than this below the strongest of their range–Doppler cell are masked [dB].
+  double dynamic_range_db = 20.0;
+  int false_alarms_per_scan = 5;       ///< uniformly spread false alarms [-]
+  double range_step_m = 0.1;           ///< range bin step of the output [m]
+  double doppler_step_mps = 0.05;      ///< Doppler bin step of the output [m/s]
+  double angle_step_rad = 0.0021817;   ///< azimuth/elevation bin step [rad] (0.125°)
+  double doppler_scale_error = 0.003;  ///< measured = (1 + error)·true Doppler [-]
 };
 
 /// Camera model parameters.

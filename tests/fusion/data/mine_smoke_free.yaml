@@ -51,7 +51,6 @@ lidar:
   range_noise_m: 0.02
 radar:
   rate_hz: 12.5
-  rays_per_scan: 1500
 camera:
   rate_hz: 10
   width_px: 320
