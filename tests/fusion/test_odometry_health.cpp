@@ -3,6 +3,8 @@
 // covers its error (NEES).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <random>
 
@@ -55,8 +57,8 @@ TEST(OdometryHealth, LostWhileScansContradictTheMapNoMapWritesThenRecovers) {
   std::size_t lost_frames = 0, lost_writes = 0, points_while_lost_changed = 0;
   std::size_t points_before = 0;
   bool was_lost = false;
-  TrackingState final_state = TrackingState::kLost;
   int entered_lost_at = -1;
+  std::size_t recovered_run = 0, longest_recovered_run = 0;  // non-lost frames after the garbage
   run_observed(
       sc, config,
       [&](std::size_t i, LioFrame& f) {
@@ -73,7 +75,10 @@ TEST(OdometryHealth, LostWhileScansContradictTheMapNoMapWritesThenRecovers) {
         }
         was_lost = r.tracking == TrackingState::kLost;
         points_before = points;
-        final_state = r.tracking;
+        if (i >= kGarbageEnd) {
+          recovered_run = was_lost ? 0 : recovered_run + 1;
+          longest_recovered_run = std::max(longest_recovered_run, recovered_run);
+        }
       });
   EXPECT_GT(lost_frames, 10u);
   // Lost after lost_after_frames garbage frames, not before the garbage started.
@@ -82,7 +87,10 @@ TEST(OdometryHealth, LostWhileScansContradictTheMapNoMapWritesThenRecovers) {
             static_cast<int>(kGarbageBegin) + config.tracking.lost_after_frames + 1);
   EXPECT_EQ(lost_writes, 0u);
   EXPECT_EQ(points_while_lost_changed, 0u);
-  EXPECT_NE(final_state, TrackingState::kLost);  // recovered on the real scans
+  // Recovered on the real scans: 60 frames (6 s) in a row not lost after the garbage. Not the
+  // final state: since the roof-bolt plates lie flat on the arch (1 cm, issue 8), the clip's LIO
+  // also degrades over its last ≈ 5 s and ends lost (frames ≈ 290–345), a separate finding.
+  EXPECT_GE(longest_recovered_run, 60u);
 }
 
 // The clip's position NEES. A consistent filter gives a mean of 3 and ≥ 90 % of the frames within
