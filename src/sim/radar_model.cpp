@@ -18,6 +18,7 @@ namespace {
 constexpr double kMinRangeM = 0.3;       // nothing is reported closer [m]
 constexpr double kAngleSnrRefDb = 20.0;  // angle σ doubles in variance at this SNR [dB]
 constexpr double kFluctuationCapDb = 11.0;
+constexpr double kLineStepM = 0.5;       // spacing of the mirror planes along the line [m]
 constexpr double kCellRangeM = 0.3;      // range resolution cell of the masking [m]
 constexpr double kCellDopplerMps = 0.1;  // Doppler resolution cell of the masking [m/s]  //
                                          // 10·log₁₀ 12.6: P(F > cap) = e^−12.6 ≈ 3e-6
@@ -214,8 +215,17 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
            std::abs(std::asin(std::clamp(u_R.z(), -1.0, 1.0))) <= he;
   };
   // Mirror planes (inward normal, a point) at path position s: left wall, right wall, floor.
+  // The centre line over the range window, every kLineStepM (CentreLine::at integrates: one call
+  // per scatterer and mirror would dominate the cost).
+  const double line_s0 = s_o - 5.0;
+  line_table_.clear();
+  for (double s = line_s0; s <= s_o + model_.max_range_m + 5.0; s += kLineStepM) {
+    line_table_.push_back(line_.at(s));
+  }
   auto mirror = [&](int m, double s, Eigen::Vector3d& w0, Eigen::Vector3d& n) {
-    const CentreLinePoint c = line_.at(s);
+    const auto k = std::clamp<long>(std::lround((s - line_s0) / kLineStepM), 0L,
+                                    static_cast<long>(line_table_.size()) - 1);
+    const CentreLinePoint& c = line_table_[static_cast<std::size_t>(k)];
     const Eigen::Vector3d left = c.left();
     if (m == 0) {
       n = -left, w0 = c.c + half_width_m_ * left;
@@ -237,13 +247,18 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
     const Eigen::Vector3d u = d / r;
     const Eigen::Vector3d u_R = R_R_G * u;
     const std::uint64_t key = mix64(seed_ ^ (0xA24BAED4963EE407ULL * (sc.id + 1ULL)));
+    int vis = -1;  // line of sight radar → scatterer, cast once when first needed
+    auto direct_visible = [&] {
+      if (vis < 0) vis = visible(o, sc.p_G) ? 1 : 0;
+      return vis == 1;
+    };
     // --- the direct echo ---
     if (in_fov(u_R)) {
       ++st.candidates;
       const double snr0 = mean_snr_db(sc, r, sc.n_G.dot(u), pattern_gain(u_R));
       if (snr0 + kFluctuationCapDb >= thr) {
         const double snr = snr0 + 10.0 * std::log10(std::max(fluctuation(key, s_o, L), 1e-30));
-        if (snr >= thr && visible(o, sc.p_G)) {
+        if (snr >= thr && direct_visible()) {
           found_.push_back({r * u_R, -u_R.dot(v_R), snr, PointLabel::kSurface, false});
         }
       }
@@ -307,7 +322,7 @@ RadarScan RadarSimulator::scan(const TrajectoryState& x, RadarScanStats* stats) 
       if (snr_m >= thr) {
         found_.push_back({rm * um_R, -um_R.dot(v_R), snr_m, PointLabel::kGhost, true});
       }
-      if (!fov_d || !visible(o, sc.p_G)) continue;
+      if (!fov_d || !direct_visible()) continue;
       const double r_app = 0.5 * (r + rm);
       const double d_single = -0.5 * (u_R + um_R).dot(v_R);
       for (int k = 0; k < 2; ++k) {

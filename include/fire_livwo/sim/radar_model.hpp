@@ -83,6 +83,7 @@ class RadarSimulator {
   std::vector<RadarScatterer> scatterers_;
   std::vector<double> scatterer_s_;  // their path positions (sorted), for the range window
   Random rng_;
+  std::vector<CentreLinePoint> line_table_;            // the centre line over the range window
   std::vector<Apparent> found_;                        // this scan's returns above threshold
   std::unordered_map<std::int64_t, double> cell_max_;  // strongest SNR per range–Doppler cell
 };
