@@ -49,6 +49,20 @@ Eigen::Isometry3d extrinsic(YamlMap& parent, const std::string& key, const Eigen
   return T;
 }
 
+/// An optional string naming one of `options` (`fallback` when absent).
+template <typename T>
+T optional_choice(YamlMap& s, const std::string& key, T fallback,
+                  std::initializer_list<std::pair<const char*, T>> options) {
+  const std::string t = s.text_or(key, "");
+  if (t.empty()) return fallback;
+  std::string names;
+  for (const auto& o : options) {
+    if (t == o.first) return o.second;
+    names += (names.empty() ? "" : ", ") + std::string(o.first);
+  }
+  s.fail(s.key_path(key), t, "must be one of " + names);
+}
+
 /// `start_m` < `end_m` of a zone along the path.
 void check_zone(const YamlMap& s, double start_m, double end_m) {
   if (!(end_m > start_m)) {
@@ -56,10 +70,17 @@ void check_zone(const YamlMap& s, double start_m, double end_m) {
   }
 }
 
+/// A key that no longer exists (or changed meaning): an error naming it and what replaces it.
+void reject_removed(YamlMap& s, const std::string& key, const std::string& why) {
+  const YAML::Node n = s.optional(key);
+  if (n && !n.IsNull()) s.fail(s.key_path(key), io_detail::yaml_text(n), why);
+}
+
 void parse_tunnel(YamlMap s, Scenario& sc) {
   sc.width_m = s.number("width_m", Range{1.0, 30.0});
   sc.wall_height_m = s.number("wall_height_m", Range{0.5, 20.0});
   sc.arch_height_m = s.number("arch_height_m", Range{0.0, 15.0});
+  sc.end_extension_m = s.number_or("end_extension_m", 4.0, Range{1.0, 1000.0});
   s.finish();
 }
 
@@ -77,6 +98,8 @@ TunnelSection parse_section(YamlMap s, std::size_t i) {
   ts.niches_per_100m = s.number_or("niches_per_100m", 0.0, Range{0.0, 30.0});
   ts.galleries_per_100m = s.number_or("galleries_per_100m", 0.0, Range{0.0, 10.0});
   ts.roof_bolt_spacing_m = s.number_or("roof_bolt_spacing_m", 0.0, Range{0.0, 50.0});
+  ts.roof_bolt_plate_thickness_m =
+      s.number_or("roof_bolt_plate_thickness_m", 0.01, Range{0.001, 0.2});
   ts.pipe = s.boolean_or("pipe", false);
   ts.cable_tray = s.boolean_or("cable_tray", false);
   s.finish();
@@ -118,6 +141,11 @@ void parse_trajectory(YamlMap s, TrajectoryModel& tr) {
   tr.lateral_offset_m = s.number_or("lateral_offset_m", 0.0, Range{-10.0, 10.0});
   tr.sensor_height_m = s.number_or("sensor_height_m", 0.6, Range{0.05, 10.0});
   tr.max_yaw_rate_radps = s.number_or("max_yaw_rate_radps", 0.2, Range{0.0, 10.0, true});
+  tr.wander_offset_m = s.number_or("wander_offset_m", 0.25, Range{0.0, 5.0});
+  tr.wander_wavelength_m = s.number_or("wander_wavelength_m", 5.0, Range{0.5, 1000.0});
+  tr.floor_roll_rad = s.number_or("floor_roll_deg", 1.0, Range{0.0, 20.0}) * kDeg;
+  tr.floor_pitch_rad = s.number_or("floor_pitch_deg", 0.5, Range{0.0, 20.0}) * kDeg;
+  tr.floor_wavelength_m = s.number_or("floor_wavelength_m", 3.0, Range{0.2, 1000.0});
   tr.start_position_m = s.vec3_or("start_position_m", Eigen::Vector3d::Zero(), 1e6);
   tr.start_heading_rad = s.number_or("start_heading_deg", 0.0, Range{-360.0, 360.0}) * kDeg;
   s.finish();
@@ -136,8 +164,19 @@ void parse_imu(YamlMap s, Scenario& sc) {
       s.number_or("acc_bias_random_walk_mps3_rthz", 3.0e-4, Range{0.0, 1.0});
   sc.imu.gyro_bias0 = s.vec3_or("gyro_bias0_radps", Eigen::Vector3d(0.002, -0.001, 0.0015), 1.0);
   sc.imu.acc_bias0 = s.vec3_or("acc_bias0_mps2", Eigen::Vector3d(0.02, -0.03, 0.01), 5.0);
+  sc.imu.gyro_scale = s.vec3_or("gyro_scale_pct", Eigen::Vector3d(0.3, -0.2, 0.25), 10.0) / 100.0;
+  sc.imu.acc_scale = s.vec3_or("acc_scale_pct", Eigen::Vector3d(0.2, -0.1, 0.15), 10.0) / 100.0;
+  sc.imu.misalignment_rad =
+      s.vec3_or("misalignment_deg", Eigen::Vector3d(0.05, -0.04, 0.06), 5.0) * kDeg;
+  sc.imu.vibration_acc_mps2 = s.number_or("vibration_acc_mps2", 0.2, Range{0.0, 50.0});
+  sc.imu.vibration_gyro_radps = s.number_or("vibration_gyro_radps", 0.01, Range{0.0, 5.0});
+  sc.imu.vibration_hz = s.number_or("vibration_hz", 25.0, Range{0.1, 1000.0});
   cal.gravity_mps2 = s.number_or("gravity_mps2", 9.81, Range{9.0, 10.5});
   s.finish();
+  if (sc.imu.vibration_hz >= 0.5 * sc.imu.rate_hz) {
+    s.fail(s.key_path("vibration_hz"), std::to_string(sc.imu.vibration_hz),
+           "must be below half of imu.rate_hz");
+  }
   cal.imu_rate_hz = sc.imu.rate_hz;
 }
 
@@ -149,14 +188,32 @@ void parse_lidar(YamlMap s, Scenario& sc) {
   l.fov_horizontal_rad = s.number_or("fov_horizontal_deg", 70.4, Range{1.0, 180.0}) * kDeg;
   l.fov_vertical_rad = s.number_or("fov_vertical_deg", 77.2, Range{1.0, 180.0}) * kDeg;
   l.lines = s.integer_or("lines", 6, 1, 128);
-  l.min_range_m = s.number_or("min_range_m", 0.5, Range{0.0, 10.0});
+  l.min_range_m = s.number_or("min_range_m", 1.0, Range{0.0, 10.0});
   l.max_range_m = s.number_or("max_range_m", 200.0, Range{1.0, 1000.0});
   cal.noise.lidar_range_m = s.number_or("range_noise_m", 0.02, Range{0.0, 1.0});
-  l.false_return_prob = s.number_or("false_return_prob", 0.5, Range{0.0, 1.0});
-  l.detect_threshold = s.number_or("detect_threshold", 2.0e-4, Range{0.0, 1.0});
+  l.bearing_noise_rad = s.number_or("bearing_noise_deg", 0.05, Range{0.0, 5.0}) * kDeg;
+  cal.noise.lidar_bearing_rad = l.bearing_noise_rad;
+  reject_removed(s, "false_return_prob",
+                 "was renamed lidar.smoke_echo_report_prob with another meaning (issue 8): the "
+                 "probability that a detected smoke echo is reported (default 1); smoke echoes "
+                 "now follow from the link budget");
+  l.smoke_echo_report_prob = s.number_or("smoke_echo_report_prob", 1.0, Range{0.0, 1.0});
+  l.detect_threshold = s.number_or("detect_threshold", 0.1 / (190.0 * 190.0), Range{0.0, 1.0});
+  l.return_mode = optional_choice<LidarReturnMode>(s, "return_mode", LidarReturnMode::kFirst,
+                                                   {{"first", LidarReturnMode::kFirst},
+                                                    {"strongest", LidarReturnMode::kStrongest},
+                                                    {"dual", LidarReturnMode::kDual}});
+  l.pulse_width_ns = s.number_or("pulse_width_ns", 4.0, Range{0.1, 100.0});
+  l.full_overlap_m = s.number_or("full_overlap_m", 3.0, Range{0.0, 100.0});
+  l.smoke_lidar_ratio_sr = s.number_or("smoke_lidar_ratio_sr", 1.0e4, Range{1.0, 1e6});
+  l.smoke_fluctuation_shape = s.number_or("smoke_fluctuation_shape", 4.0, Range{0.1, 1000.0});
   cal.T_I_L =
       extrinsic(s, "T_I_L", Eigen::Vector3d(0.05, 0.0, 0.08), Eigen::Vector3d::Zero(), false);
   s.finish();
+  if (l.full_overlap_m < l.min_range_m) {
+    s.fail(s.key_path("full_overlap_m"), std::to_string(l.full_overlap_m),
+           "must be at least lidar.min_range_m");
+  }
   if (l.max_range_m <= l.min_range_m) {
     s.fail(s.key_path("max_range_m"), std::to_string(l.max_range_m),
            "must exceed lidar.min_range_m");
@@ -167,14 +224,34 @@ void parse_lidar(YamlMap s, Scenario& sc) {
 void parse_radar(YamlMap s, Scenario& sc) {
   Calibration& cal = sc.calibration;
   auto& r = sc.radar;
+  reject_removed(s, "rays_per_scan",
+                 "was removed (issue 8): detections come from persistent scatterers, see "
+                 "radar.scatterers_per_m2 and radar.metal_scatterers_per_m2");
+  reject_removed(s, "detect_prob",
+                 "was removed (issue 8): detection follows the radar equation, see "
+                 "radar.snr_1m2_at_1m_db and radar.snr_threshold_db");
+  reject_removed(s, "multipath_prob",
+                 "was removed (issue 8): ghosts follow from the mirror geometry, see "
+                 "radar.multipath_loss_smooth_db and radar.multipath_loss_rough_db");
   r.rate_hz = s.number_or("rate_hz", 12.5, Range{1.0, 50.0});
-  r.rays_per_scan = s.integer_or("rays_per_scan", 1500, 1, 200000);
   r.fov_azimuth_rad = s.number_or("fov_azimuth_deg", 120.0, Range{1.0, 180.0}) * kDeg;
-  r.fov_elevation_rad = s.number_or("fov_elevation_deg", 30.0, Range{1.0, 180.0}) * kDeg;
-  r.max_range_m = s.number_or("max_range_m", 80.0, Range{1.0, 1000.0});
-  r.detect_prob = s.number_or("detect_prob", 0.15, Range{0.0, 1.0});
+  r.fov_elevation_rad = s.number_or("fov_elevation_deg", 40.0, Range{1.0, 180.0}) * kDeg;
+  r.max_range_m = s.number_or("max_range_m", 120.0, Range{1.0, 1000.0});
+  r.snr_1m2_at_1m_db = s.number_or("snr_1m2_at_1m_db", 105.0, Range{0.0, 300.0});
+  r.snr_threshold_db = s.number_or("snr_threshold_db", 12.0, Range{-20.0, 100.0});
+  r.scatterers_per_m2 = s.number_or("scatterers_per_m2", 1.0, Range{0.0, 1000.0});
+  r.metal_scatterers_per_m2 = s.number_or("metal_scatterers_per_m2", 5.0, Range{0.0, 1000.0});
+  r.rcs_spread_db = s.number_or("rcs_spread_db", 5.0, Range{0.0, 30.0});
+  r.fluctuation_length_m = s.number_or("fluctuation_length_m", 0.3, Range{1e-3, 1e3, true});
+  r.multipath_loss_smooth_db = s.number_or("multipath_loss_smooth_db", 14.0, Range{0.0, 200.0});
+  r.multipath_loss_rough_db = s.number_or("multipath_loss_rough_db", 12.0, Range{0.0, 200.0});
+  r.bistatic_loss_db = s.number_or("bistatic_loss_db", 15.0, Range{0.0, 200.0});
+  r.dynamic_range_db = s.number_or("dynamic_range_db", 20.0, Range{0.0, 200.0});
   r.false_alarms_per_scan = s.integer_or("false_alarms_per_scan", 5, 0, 10000);
-  r.multipath_prob = s.number_or("multipath_prob", 0.03, Range{0.0, 1.0});
+  r.range_step_m = s.number_or("range_step_m", 0.1, Range{0.0, 10.0});
+  r.doppler_step_mps = s.number_or("doppler_step_mps", 0.05, Range{0.0, 10.0});
+  r.angle_step_rad = s.number_or("angle_step_deg", 0.125, Range{0.0, 10.0}) * kDeg;
+  r.doppler_scale_error = s.number_or("doppler_scale_error_pct", 0.3, Range{-20.0, 20.0}) / 100.0;
   cal.noise.radar_range_m = s.number_or("range_noise_m", 0.05, Range{0.0, 5.0});
   cal.noise.radar_azimuth_rad = s.number_or("azimuth_noise_deg", 0.5, Range{0.0, 20.0}) * kDeg;
   cal.noise.radar_elevation_rad = s.number_or("elevation_noise_deg", 1.0, Range{0.0, 20.0}) * kDeg;
@@ -216,6 +293,16 @@ void parse_wheel(YamlMap s, Scenario& sc) {
   w.rate_hz = s.number_or("rate_hz", 50.0, Range{1.0, 1000.0});
   w.scale = s.number_or("scale", 1.0, Range{0.5, 1.5});
   w.yaw_rate = s.boolean_or("yaw_rate", true);
+  w.track_m = s.number_or("track_m", 0.555, Range{0.05, 10.0});
+  w.driver_track_multiplier = s.number_or("driver_track_multiplier", 1.5, Range{0.5, 5.0});
+  w.effective_track_multiplier = s.number_or("effective_track_multiplier", 1.7, Range{0.5, 5.0});
+  w.effective_track_variation_pct =
+      s.number_or("effective_track_variation_pct", 15.0, Range{0.0, 50.0});
+  w.latency_s = s.number_or("latency_ms", 20.0, Range{0.0, 1000.0}) * 1e-3;
+  w.stamp_jitter_s = s.number_or("stamp_jitter_ms", 2.0, Range{0.0, 100.0}) * 1e-3;
+  w.slip_bursts_per_100m = s.number_or("slip_bursts_per_100m", 2.0, Range{0.0, 100.0});
+  w.slip_burst_length_m = s.number_or("slip_burst_length_m", 1.0, Range{0.0, 100.0});
+  w.slip_burst_ratio = s.number_or("slip_burst_ratio", 0.3, Range{-0.9, 5.0});
   cal.noise.wheel_speed_mps = s.number_or("speed_noise_mps", 0.02, Range{0.0, 1.0});
   cal.noise.wheel_yaw_rate_radps = s.number_or("yaw_rate_noise_radps", 0.01, Range{0.0, 1.0});
   cal.p_I_W = s.vec3_or("p_I_W_m", Eigen::Vector3d(0.0, 0.0, -0.35), 10.0);
@@ -267,6 +354,11 @@ void validate_scenario(const Scenario& sc) {
   if (std::abs(tr.lateral_offset_m) > 0.5 * sc.width_m - 0.3) {
     yaml_fail(src, "trajectory.lateral_offset_m", std::to_string(tr.lateral_offset_m),
               "puts the robot outside the tunnel of width " + std::to_string(sc.width_m) + " m");
+  }
+  if (std::abs(tr.lateral_offset_m) + tr.wander_offset_m > 0.5 * sc.width_m - 0.3) {
+    yaml_fail(src, "trajectory.wander_offset_m", std::to_string(tr.wander_offset_m),
+              "with lateral_offset_m puts the robot within 0.3 m of the walls (width " +
+                  std::to_string(sc.width_m) + " m)");
   }
   if (tr.sensor_height_m >= sc.wall_height_m + sc.arch_height_m) {
     yaml_fail(src, "trajectory.sensor_height_m", std::to_string(tr.sensor_height_m),

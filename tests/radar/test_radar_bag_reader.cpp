@@ -47,7 +47,7 @@ TEST(RadarBagReader, HeaderStampsTriggersAndMissingFields) {
     while (r.next(item)) {
       const auto& c = std::get<PointCloudMessage>(item);
       EXPECT_NEAR(c.t, 100.0 + 0.1 * n, 1e-9);
-      EXPECT_EQ(c.field_names(), "x y z doppler power");
+      EXPECT_EQ(c.field_names(), "x y z doppler power label");  // label: issue 8
       ++n;
     }
     EXPECT_EQ(n, 3);
@@ -80,7 +80,7 @@ TEST(RadarBagReader, HeaderStampsTriggersAndMissingFields) {
       FAIL() << "no error";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("topic '/radar/points': no Doppler field 'velocity' "
-                                           "(the cloud has: x y z doppler power)"),
+                                           "(the cloud has: x y z doppler power label)"),
                 std::string::npos)
           << e.what();
     }

@@ -27,8 +27,9 @@ struct TunnelSection {
   double niches_per_100m = 0.0;              ///< wall niches (recesses ~1.5 m) [1/100 m]
   double galleries_per_100m = 0.0;           ///< side galleries (recesses ~6 m deep) [1/100 m]
   double roof_bolt_spacing_m = 0.0;  ///< roof-bolt plate spacing along the path, 0 = none [m]
-  bool pipe = false;                 ///< a pipe along the left wall
-  bool cable_tray = false;           ///< a cable tray along the right wall
+  double roof_bolt_plate_thickness_m = 0.01;  ///< how far a plate protrudes from the roof [m]
+  bool pipe = false;                          ///< a pipe along the left wall
+  bool cable_tray = false;                    ///< a cable tray along the right wall
 };
 
 /// A smoke zone along the path: β rises smoothly from 0 to its peak and back (paper eq. (13)).
@@ -49,29 +50,64 @@ struct SlipZone {
   double lateral_mps = 0.05;  ///< 1σ of the lateral skid velocity reported under slip [m/s]
 };
 
-/// LiDAR model parameters (Livox AVIA-like non-repetitive rosette).
+/// What a LiDAR reports when a beam yields several detectable echoes (smoke bins, the surface).
+enum class LidarReturnMode {
+  kFirst = 0,      ///< the nearest echo above threshold (Livox driver default)
+  kStrongest = 1,  ///< the echo with the largest received strength
+  kDual = 2,       ///< first and strongest (one point when they coincide)
+};
+
+/// LiDAR model parameters (Livox AVIA-like non-repetitive rosette) and its link budget.
 struct LidarModel {
   double rate_hz = 10.0;               ///< scan rate [Hz]
   int points_per_scan = 10000;         ///< emitted beams per scan [-]
   double fov_horizontal_rad = 1.2287;  ///< full horizontal FOV [rad] (70.4°)
   double fov_vertical_rad = 1.3474;    ///< full vertical FOV [rad] (77.2°)
   int lines = 6;                       ///< laser lines (ring values 0..lines−1) [-]
-  double min_range_m = 0.5;            ///< blind zone [m]
+  double min_range_m = 1.0;            ///< blind zone: nothing is measured closer [m]
   double max_range_m = 200.0;          ///< maximum range [m]
-  double false_return_prob = 0.5;      ///< probability a beam scattered in smoke echoes back [-]
-  double detect_threshold = 2.0e-4;    ///< minimum ρ·t²/r² (r in m) for a wall echo [-]
+  /// Probability that a detected smoke echo is reported (1: all; thins the soft-target echoes
+  /// for sensitivity studies) [-]. Was `false_return_prob` (another meaning) before issue 8.
+  double smoke_echo_report_prob = 1.0;
+  /// Minimum received strength ρ·cos θ·ξ(r)·t²/max(r, 1 m)² of an echo: 0.1/190² from the AVIA's
+  /// 190 m range at 10 % reflectivity [-].
+  double detect_threshold = 0.1 / (190.0 * 190.0);
+  double bearing_noise_rad = 8.7266e-4;  ///< 1σ beam direction noise [rad] (0.05°)
+  LidarReturnMode return_mode = LidarReturnMode::kFirst;  ///< which echoes become points
+  double pulse_width_ns = 4.0;  ///< laser pulse length τ: soft-target range bin cτ/2 [ns]
+  double full_overlap_m = 3.0;  ///< near-range overlap ξ rises from 0 at min_range_m to 1 here [m]
+  /// Extinction-to-backscatter (lidar) ratio S of the smoke: β_π = β_L / S [sr].
+  double smoke_lidar_ratio_sr = 1.0e4;
+  /// Shape k of the per-bin gamma fluctuation of a smoke echo (k = 1: exponential speckle) [-].
+  double smoke_fluctuation_shape = 4.0;
 };
 
-/// 4D radar model parameters (Oculii Eagle-like).
+/// 4D radar model parameters (Oculii Eagle-like): persistent scatterers and a radar equation.
 struct RadarModel {
   double rate_hz = 12.5;              ///< scan rate [Hz]
-  int rays_per_scan = 1500;           ///< probing rays per scan (detections are fewer) [-]
   double fov_azimuth_rad = 2.0944;    ///< full azimuth FOV [rad] (120°)
-  double fov_elevation_rad = 0.5236;  ///< full elevation FOV [rad] (30°)
-  double max_range_m = 80.0;          ///< maximum range [m]
-  double detect_prob = 0.15;          ///< detection probability of a strong wall return [-]
-  int false_alarms_per_scan = 5;      ///< uniformly spread false alarms [-]
-  double multipath_prob = 0.03;       ///< probability a detection has a mirrored ghost [-]
+  double fov_elevation_rad = 0.6981;  ///< full elevation FOV [rad] (40°, Eagle user's manual)
+  double max_range_m = 120.0;         ///< maximum reported range [m]
+  /// Radar-equation constant: SNR of a 1 m² target at 1 m on boresight [dB].
+  double snr_1m2_at_1m_db = 105.0;
+  double snr_threshold_db = 12.0;  ///< detection threshold on the SNR (CFAR) [dB]
+  double scatterers_per_m2 = 1.0;  ///< persistent scatterers per m² of rock, floor, shotcrete
+  double metal_scatterers_per_m2 = 5.0;  ///< the same on metal clutter (pillars, pipe, bolts)
+  double rcs_spread_db = 5.0;            ///< 1σ log-normal spread of the scatterers' RCS [dB]
+  /// Radar travel over which a scatterer's power fluctuation decorrelates [m].
+  double fluctuation_length_m = 0.3;
+  double multipath_loss_smooth_db = 14.0;  ///< loss per specular bounce off a smooth wall [dB]
+  double multipath_loss_rough_db = 12.0;   ///< loss per bounce off rough rock or the floor [dB]
+  /// Extra loss of a single-bounce path: a scatterer's bistatic return is weaker than its
+  /// backscatter [dB].
+  double bistatic_loss_db = 15.0;
+  /// Returns more than this below the strongest of their range–Doppler cell are masked [dB].
+  double dynamic_range_db = 20.0;
+  int false_alarms_per_scan = 5;       ///< uniformly spread false alarms [-]
+  double range_step_m = 0.1;           ///< range bin step of the output [m]
+  double doppler_step_mps = 0.05;      ///< Doppler bin step of the output [m/s]
+  double angle_step_rad = 0.0021817;   ///< azimuth/elevation bin step [rad] (0.125°)
+  double doppler_scale_error = 0.003;  ///< measured = (1 + error)·true Doppler [-]
 };
 
 /// Camera model parameters.
@@ -83,11 +119,22 @@ struct CameraModel {
   double ambient = 0.03;       ///< ambient light level [0..1]
 };
 
-/// Wheel odometry model parameters.
+/// Wheel odometry model parameters (a skid-steer base, Husky-class).
 struct WheelModel {
-  double rate_hz = 50.0;  ///< output rate [Hz]
-  double scale = 1.0;     ///< scale error: measured = scale·true forward speed [-]
-  bool yaw_rate = true;   ///< publish a yaw rate
+  double rate_hz = 50.0;   ///< output rate [Hz]
+  double scale = 1.0;      ///< scale error: measured = scale·true forward speed [-]
+  bool yaw_rate = true;    ///< publish a yaw rate
+  double track_m = 0.555;  ///< geometric track (wheel separation) [m]
+  /// The driver's yaw rate is (v_r − v_l)/(multiplier·track); Husky's driver uses 1.5 [-].
+  double driver_track_multiplier = 1.5;
+  /// True effective track B_eff = multiplier·track (wheel-ground slip in turns), mean [-].
+  double effective_track_multiplier = 1.7;
+  double effective_track_variation_pct = 15.0;  ///< amplitude of B_eff's variation along the path
+  double latency_s = 0.02;        ///< stamp − measurement time (not hardware-synchronised) [s]
+  double stamp_jitter_s = 0.002;  ///< 1σ jitter of that latency [s]
+  double slip_bursts_per_100m = 2.0;  ///< short random slip bursts along the path [1/100 m]
+  double slip_burst_length_m = 1.0;   ///< length of one burst [m]
+  double slip_burst_ratio = 0.3;      ///< slip ratio inside a burst [-]
 };
 
 /// IMU model parameters.
@@ -95,6 +142,12 @@ struct ImuModel {
   double rate_hz = 200.0;                                ///< sample rate [Hz]
   Eigen::Vector3d gyro_bias0 = Eigen::Vector3d::Zero();  ///< initial gyro bias [rad/s]
   Eigen::Vector3d acc_bias0 = Eigen::Vector3d::Zero();   ///< initial accelerometer bias [m/s²]
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  ///< per-axis scale-factor error [-]
+  Eigen::Vector3d acc_scale = Eigen::Vector3d::Zero();   ///< per-axis scale-factor error [-]
+  Eigen::Vector3d misalignment_rad = Eigen::Vector3d::Zero();  ///< sensor-axes rotation [rad]
+  double vibration_acc_mps2 = 0.0;    ///< 1σ accelerometer vibration at cruise speed [m/s²]
+  double vibration_gyro_radps = 0.0;  ///< 1σ gyro vibration at cruise speed [rad/s]
+  double vibration_hz = 25.0;         ///< centre of the vibration band [Hz]
 };
 
 /// Robot motion along the centre line.
@@ -106,17 +159,25 @@ struct TrajectoryModel {
   double lateral_offset_m = 0.0;    ///< offset from the centre line, left positive [m]
   double sensor_height_m = 0.6;     ///< IMU height above the floor [m]
   double max_yaw_rate_radps = 0.2;  ///< limit checked at load time [rad/s]
+  /// Teleoperation-like heading wander: amplitude of a smooth lateral weave about the offset [m].
+  double wander_offset_m = 0.25;
+  double wander_wavelength_m = 5.0;  ///< base wavelength of the weave [m]
+  double floor_roll_rad = 0.0175;    ///< floor-following roll amplitude [rad] (1°)
+  double floor_pitch_rad = 0.0087;   ///< floor-following pitch amplitude on top of the grade [rad]
+  double floor_wavelength_m = 3.0;   ///< base wavelength of the floor undulation [m]
   Eigen::Vector3d start_position_m = Eigen::Vector3d::Zero();  ///< centre-line start in G [m]
   double start_heading_rad = 0.0;  ///< initial heading (yaw of the centre line) [rad]
 };
 
 /// A full scenario.
 struct Scenario {
-  std::string name;                     ///< scenario name
-  std::uint64_t seed = 1;               ///< random seed (same seed → same data)
-  double width_m = 4.5;                 ///< tunnel floor width [m]
-  double wall_height_m = 2.2;           ///< height of the vertical side walls [m]
-  double arch_height_m = 1.0;           ///< rise of the roof arch above the walls [m]
+  std::string name;            ///< scenario name
+  std::uint64_t seed = 1;      ///< random seed (same seed → same data)
+  double width_m = 4.5;        ///< tunnel floor width [m]
+  double wall_height_m = 2.2;  ///< height of the vertical side walls [m]
+  double arch_height_m = 1.0;  ///< rise of the roof arch above the walls [m]
+  /// How far the tunnel continues beyond the route's end before its end wall [m].
+  double end_extension_m = 4.0;
   std::vector<TunnelSection> sections;  ///< centre line, in order
   std::vector<SmokeZone> smoke;         ///< smoke zones
   std::vector<SlipZone> slip;           ///< wheel-slip zones
