@@ -51,7 +51,8 @@ struct RunOptions {
   bool map_error_offset_only = false;   // the common map error without its rotation
   bool map_error_uncorrelated = false;  // the map's position error independent of the prior
   bool wheel_fixed_calibration = false;
-  bool map_error_heading_inherited = false;  // the map's heading error inherited too  // wheel lever arm and scale held at the calibration
+  bool map_error_heading_inherited = false;  // the map's heading error inherited too  // wheel
+                                             // lever arm and scale held at the calibration
 };
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
@@ -200,10 +201,10 @@ void run(const RunOptions& o) {
       std::fprintf(stderr, "warning: --mode %s read no wheel twist (topic %s): ran as LIO\n",
                    o.mode.c_str(), BagTopics{}.wheel.c_str());
     }
-    std::printf("wheel           %zu frames with a twist (%zu interpolated, %zu at own stamp), "
-                "%zu gated, %zu stale, %zu non-finite\n",
-                ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale,
-                ws.non_finite);
+    std::printf(
+        "wheel           %zu frames with a twist (%zu interpolated, %zu at own stamp), "
+        "%zu gated, %zu stale, %zu non-finite\n",
+        ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale, ws.non_finite);
   } else {
     LioOdometry odometry(config, T_I_L);
     run_with(odometry, config, source, o);

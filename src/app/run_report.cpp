@@ -108,8 +108,8 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
   row.reason = to_string(r.reason);
   row.tracking = to_string(r.tracking);
   row.mode = to_string(r.decision.mode);
-  const Eigen::Matrix3d P_pp =
-      r.covariance.template block<3, 3>(NavState::offset<nav::p_G_I>(), NavState::offset<nav::p_G_I>());
+  const Eigen::Matrix3d P_pp = r.covariance.template block<3, 3>(NavState::offset<nav::p_G_I>(),
+                                                                 NavState::offset<nav::p_G_I>());
   row.sigma = P_pp.diagonal().cwiseMax(0.0).cwiseSqrt();
   row.sigma_max = std::sqrt(
       std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pp, Eigen::EigenvaluesOnly)
@@ -248,10 +248,10 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5), r.lambda(0), r.lambda(1),
         r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m, r.info_weak, r.valid,
         r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
-        r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale,
-        r.wheel_scale_sigma, r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(),
-        r.lever_arm_sigma.x(), r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.timing.propagate_ms, r.timing.prepare_ms, r.timing.detect_ms,
-        r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
+        r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale, r.wheel_scale_sigma,
+        r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(), r.lever_arm_sigma.x(),
+        r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.timing.propagate_ms, r.timing.prepare_ms,
+        r.timing.detect_ms, r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
   }
   if (!csv) throw CommandError("writing " + path + " failed");

@@ -57,12 +57,13 @@ struct FrameRow {
   int offered = 0, matched_first = 0, matched = 0;
   double noise_scale = 1.0;
   // Wheel channel (NaN / 0 without one).
-  int wheel_used = 0;                                       ///< the twist entered the update
-  double wheel_chi2 = std::numeric_limits<double>::quiet_NaN();  ///< its innovation d² (3 DoF)
+  int wheel_used = 0;                                             ///< the twist entered the update
+  double wheel_chi2 = std::numeric_limits<double>::quiet_NaN();   ///< its innovation d² (3 DoF)
   double wheel_scale = std::numeric_limits<double>::quiet_NaN();  ///< s_W estimate
   double wheel_scale_sigma = std::numeric_limits<double>::quiet_NaN();  ///< its 1σ
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  Eigen::Vector3d lever_arm_sigma = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d lever_arm_sigma =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   LioStageTimes timing;
 };
 

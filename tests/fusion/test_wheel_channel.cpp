@@ -62,8 +62,7 @@ Channel channel(const fl::WheelChannelConfig& c = {}) {
 
 TEST(WheelChannel, InterpolatesTheTwistsAroundTheFrameEnd) {
   Fixture f;
-  f.frame.wheel = {Fixture::twist(0.06, 0.9), Fixture::twist(0.08, 1.0),
-                   Fixture::twist(0.12, 1.2)};
+  f.frame.wheel = {Fixture::twist(0.06, 0.9), Fixture::twist(0.08, 1.0), Fixture::twist(0.12, 1.2)};
   Channel ch = channel();
   fl::ChannelReport report;
   ASSERT_TRUE(ch.prepare(f.context(), report));

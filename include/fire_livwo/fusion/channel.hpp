@@ -19,9 +19,12 @@
 ///     // Pose information at the predicted state over (δθ, δp) (raw, before any projection).
 ///     const Eigen::Matrix<double, 6, 6>& prior_information() const;
 ///     // Insert this frame's data into the shared map at the posterior (only after a usable
-///     update). std::size_t insert(VoxelMap& map, const State& x, const Eigen::Matrix<double, 6,
-///     6>& P_pose);
+///     // update); geometric channels only, the others return 0.
+///     std::size_t insert(VoxelMap& map, const State& x, const Matrix6& P_pose);
 ///   };
+///
+/// The odometry updates in two stages: the geometric channels first (the pose against the map),
+/// then the others (velocity: wheel, Doppler) on that posterior — odometry.hpp says why.
 ///
 /// Optional, for channels that own augmented state components (ExtendState<NavState, ...>):
 ///     void initialise(State& x, ComponentSigmas<State>& sigma0) const;  // values, prior σ
@@ -92,7 +95,7 @@ struct ChannelReport {
   /// Eigenvalues of the (debiased) rotation and translation Schur complements the projection
   /// decided on, each descending (1/rad², then 1/m²).
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
-  double range_m = 0.0;     ///< characteristic range L of the scaling (m)
+  double range_m = 0.0;  ///< characteristic range L of the scaling (m)
   /// Squared Mahalanobis distance of the innovation at the predicted state, for channels that
   /// gate by it (wheel: 3 DoF); NaN when not computed.
   double chi2 = std::numeric_limits<double>::quiet_NaN();

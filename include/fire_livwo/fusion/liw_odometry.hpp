@@ -33,9 +33,7 @@ class LiwOdometry : public Odometry<LiwState, LidarChannel<LiwState>, WheelChann
     return channel<LidarChannel<LiwState>>().points_L();
   }
   /// The wheel channel's counts over the run.
-  const WheelChannelStats& wheel_stats() const {
-    return channel<WheelChannel<LiwState>>().stats();
-  }
+  const WheelChannelStats& wheel_stats() const { return channel<WheelChannel<LiwState>>().stats(); }
 };
 
 extern template class Odometry<LiwState, LidarChannel<LiwState>, WheelChannel<LiwState>>;

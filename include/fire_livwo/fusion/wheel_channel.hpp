@@ -156,9 +156,7 @@ class WheelChannel {
   /// No geometric information (the detector never reads it; kGeometric is false).
   const Matrix6& prior_information() const { return zero_; }
   /// Writes nothing into the map.
-  std::size_t insert(VoxelMap& /*map*/, const State& /*x*/, const Matrix6& /*P_pose*/) {
-    return 0;
-  }
+  std::size_t insert(VoxelMap& /*map*/, const State& /*x*/, const Matrix6& /*P_pose*/) { return 0; }
   /// The measurement of the last frame (valid after a prepare() that returned true).
   const WheelMeasurement& measurement() const { return m_; }
 
@@ -189,7 +187,8 @@ class WheelChannel {
     if (!f.linearize(x, r, &J) || !std::isfinite(r.sum() + J.sum())) return;
     // Both wheel factors list R_G_I first: its columns are J's first three.
     const Vec3d u = x.template get<nav::R_G_I>().transpose() * Vec3d::UnitZ();
-    J.template leftCols<3>() = (J.template leftCols<3>() * (Mat3d::Identity() - u * u.transpose())).eval();
+    J.template leftCols<3>() =
+        (J.template leftCols<3>() * (Mat3d::Identity() - u * u.transpose())).eval();
     constexpr int K = Components::kDof;
     const Eigen::Matrix<double, K, K> H = J.transpose() * J;
     const Eigen::Matrix<double, K, 1> g = J.transpose() * r;
@@ -204,8 +203,8 @@ class WheelChannel {
     double t_before = 0.0, t_after = 0.0;
     for (const WheelTwist& w : frame.wheel) {
       const double t = w.t + config_.time_offset_s;
-      const bool finite = std::isfinite(t) && w.v_W.allFinite() &&
-                          (!w.yaw_rate || std::isfinite(*w.yaw_rate));
+      const bool finite =
+          std::isfinite(t) && w.v_W.allFinite() && (!w.yaw_rate || std::isfinite(*w.yaw_rate));
       if (!finite) {
         ++stats_.non_finite;
         continue;
@@ -222,7 +221,8 @@ class WheelChannel {
     m_.p_I_W = mount_.p_I_W;
     m_.scale = mount_.scale;
     yaw_rate_.reset();
-    if (before != nullptr && after != nullptr && t_after - t_before <= config_.max_interpolation_gap_s) {
+    if (before != nullptr && after != nullptr &&
+        t_after - t_before <= config_.max_interpolation_gap_s) {
       const double a = (t_e - t_before) / (t_after - t_before);
       m_.v_W = (1.0 - a) * before->v_W + a * after->v_W;
       if (before->yaw_rate && after->yaw_rate) {
@@ -250,7 +250,8 @@ class WheelChannel {
     const double v = std::abs(m_.v_W.x());
     const double yaw = std::abs((mount_.R_I_W.transpose() * omega_I).z());
     const double sf = std::hypot(config_.sigma_forward_mps, config_.sigma_forward_relative * v);
-    const double sl = std::hypot(config_.sigma_lateral_mps, config_.lateral_sigma_per_yaw_rate * yaw);
+    const double sl =
+        std::hypot(config_.sigma_lateral_mps, config_.lateral_sigma_per_yaw_rate * yaw);
     m_.sigma_mps = Vec3d(sf, sl, config_.sigma_vertical_mps) * inv_sqrt_w;
     yaw_sigma_ = config_.sigma_yaw_rate_radps * inv_sqrt_w;
   }

@@ -43,8 +43,8 @@ struct WheelChannelConfig {
   /// Estimate the lever arm p_I_W and the scale s_W online when the state carries them
   /// (ExtendState<NavState, p_I_W, s_W>); false keeps the calibration's values.
   bool estimate_calibration = true;
-  double lever_arm_prior_sigma_m = 0.05;  ///< prior σ of p_I_W around the calibration [m]
-  double scale_prior_sigma = 0.03;        ///< prior σ of s_W around the calibration
+  double lever_arm_prior_sigma_m = 0.05;    ///< prior σ of p_I_W around the calibration [m]
+  double scale_prior_sigma = 0.03;          ///< prior σ of s_W around the calibration
   double lever_arm_random_walk_m = 1.0e-4;  ///< random walk of p_I_W [m/√s]
   double scale_random_walk = 1.0e-4;        ///< random walk of s_W [1/√s]
 
@@ -69,8 +69,8 @@ struct WheelChannelConfig {
                     max_interpolation_gap_s, "must be finite and > 0");
     detail::require(nonneg(max_age_s), kOwner, "max_age_s", max_age_s, "must be finite and >= 0");
     detail::require(pos(gate_chi2), kOwner, "gate_chi2", gate_chi2, "must be finite and > 0");
-    detail::require(pos(sigma_yaw_rate_radps), kOwner, "sigma_yaw_rate_radps",
-                    sigma_yaw_rate_radps, "must be finite and > 0");
+    detail::require(pos(sigma_yaw_rate_radps), kOwner, "sigma_yaw_rate_radps", sigma_yaw_rate_radps,
+                    "must be finite and > 0");
     detail::require(pos(lever_arm_prior_sigma_m), kOwner, "lever_arm_prior_sigma_m",
                     lever_arm_prior_sigma_m, "must be finite and > 0");
     detail::require(pos(scale_prior_sigma), kOwner, "scale_prior_sigma", scale_prior_sigma,

@@ -13,6 +13,5 @@ sections:
 trajectory: {speed_mps: 1.0, accel_time_s: 3, still_start_s: 1.5, still_end_s: 0.5,
              sensor_height_m: 0.6, max_yaw_rate_radps: 0.2}
 lidar: {points_per_scan: 3000}
-radar: {rays_per_scan: 200}
 camera: {width_px: 64, height_px: 48}
 wheel: {rate_hz: 50, scale: 1.02}
