@@ -17,9 +17,10 @@
 ///   ∂r/∂δb_g   = M [p_I_W]×                  (ω̂ × p = −[p]× ω̂, ∂ω̂/∂b_g = −I)
 ///   ∂r/∂δp_I_W = M [ω̂]×
 ///   ∂r/∂δs_W   = Σ⁻½ e_x (v_W)_x
-/// wheel_linearize() returns these blocks; WheelFactor (fixed p_I_W and s_W) and
-/// WheelCalibrationFactor (both as augmented states, ExtendState<NavState, p_I_W, s_W>) pick
-/// theirs. The templated wheel_residual() is the one formula both factors' autodiff checks use.
+/// wheel_linearize() returns these blocks; WheelNhcFactor picks its own: WheelFactor (fixed
+/// p_I_W and s_W) or WheelCalibrationFactor (both as augmented states,
+/// ExtendState<NavState, p_I_W, s_W>). The templated wheel_residual() is the one formula both
+/// factors' autodiff checks use.
 ///
 /// WheelYawRateFactor: the encoders' yaw rate against the gyro, r = ((R_I_Wᵀ ω̂)_z − ω_z)/σ,
 /// ∂r/∂δb_g = −(R_I_W e_z)ᵀ/σ. A skid-steer robot's encoder yaw is off by tens of percent
@@ -34,6 +35,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace fire_livwo {
 namespace nav {
@@ -134,26 +136,37 @@ inline void check_wheel_measurement(const WheelMeasurement& m, const char* who) 
 }
 }  // namespace detail
 
-/// Wheel NHC residual over (R_G_I, v_G, b_g) with the lever arm and scale of the measurement.
-class WheelFactor {
+/// Wheel NHC residual over (R_G_I, v_G, b_g); with kCalibrated also over (p_I_W, s_W), the lever
+/// arm and scale as augmented states, else the measurement's fixed p_I_W and scale.
+template <bool kCalibrated>
+class WheelNhcFactor {
  public:
   static constexpr int kResidualDim = 3;
-  using Components = ComponentList<nav::R_G_I, nav::v_G, nav::b_g>;
+  using Components =
+      std::conditional_t<kCalibrated,
+                         ComponentList<nav::R_G_I, nav::v_G, nav::b_g, nav::p_I_W, nav::s_W>,
+                         ComponentList<nav::R_G_I, nav::v_G, nav::b_g>>;
 
-  WheelFactor() = default;
+  WheelNhcFactor() = default;
   /// @throws std::invalid_argument naming the value for σ ≤ 0 or a non-finite input.
-  explicit WheelFactor(const WheelMeasurement& m) : m_(m) {
-    detail::check_wheel_measurement(m, "WheelFactor");
+  explicit WheelNhcFactor(const WheelMeasurement& m) : m_(m) {
+    detail::check_wheel_measurement(m, kCalibrated ? "WheelCalibrationFactor" : "WheelFactor");
   }
 
-  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g).
+  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g[, δp_I_W, δs_W]).
   template <class State>
-  bool linearize(const State& x, FactorResidual<WheelFactor>& r,
-                 FactorJacobian<WheelFactor>* J = nullptr) const {
+  bool linearize(const State& x, FactorResidual<WheelNhcFactor>& r,
+                 FactorJacobian<WheelNhcFactor>* J = nullptr) const {
     WheelRows rows;
     r = wheel_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                        x.template get<nav::b_g>(), m_.p_I_W, m_.scale, m_, J ? &rows : nullptr);
-    if (J != nullptr) *J << rows.d_theta, rows.d_v, rows.d_bg;
+                        x.template get<nav::b_g>(), lever_arm(x), scale(x), m_,
+                        J ? &rows : nullptr);
+    if (J == nullptr) return true;
+    if constexpr (kCalibrated) {
+      *J << rows.d_theta, rows.d_v, rows.d_bg, rows.d_p, rows.d_s;
+    } else {
+      *J << rows.d_theta, rows.d_v, rows.d_bg;
+    }
     return true;
   }
 
@@ -162,7 +175,7 @@ class WheelFactor {
   bool residual(const State& x, Eigen::Matrix<typename State::Scalar, 3, 1>& r) const {
     using T = typename State::Scalar;
     r = wheel_residual<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                          x.template get<nav::b_g>(), m_.p_I_W.cast<T>(), T(m_.scale), m_);
+                          x.template get<nav::b_g>(), lever_arm(x), scale(x), m_);
     return true;
   }
 
@@ -170,49 +183,31 @@ class WheelFactor {
   const WheelMeasurement& measurement() const { return m_; }
 
  private:
+  template <class State>
+  Vec3<typename State::Scalar> lever_arm(const State& x) const {
+    if constexpr (kCalibrated) {
+      return x.template get<nav::p_I_W>();
+    } else {
+      return m_.p_I_W.cast<typename State::Scalar>();
+    }
+  }
+  template <class State>
+  typename State::Scalar scale(const State& x) const {
+    if constexpr (kCalibrated) {
+      return x.template get<nav::s_W>()(0);
+    } else {
+      return typename State::Scalar(m_.scale);
+    }
+  }
+
   WheelMeasurement m_;
 };
 
-/// Wheel NHC residual over (R_G_I, v_G, b_g, p_I_W, s_W): online lever arm and scale.
-class WheelCalibrationFactor {
- public:
-  static constexpr int kResidualDim = 3;
-  using Components = ComponentList<nav::R_G_I, nav::v_G, nav::b_g, nav::p_I_W, nav::s_W>;
-
-  WheelCalibrationFactor() = default;
-  /// @throws std::invalid_argument as WheelFactor (the measurement's p_I_W / scale are unused).
-  explicit WheelCalibrationFactor(const WheelMeasurement& m) : m_(m) {
-    detail::check_wheel_measurement(m, "WheelCalibrationFactor");
-  }
-
-  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g, δp_I_W, δs_W).
-  template <class State>
-  bool linearize(const State& x, FactorResidual<WheelCalibrationFactor>& r,
-                 FactorJacobian<WheelCalibrationFactor>* J = nullptr) const {
-    WheelRows rows;
-    r = wheel_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                        x.template get<nav::b_g>(), x.template get<nav::p_I_W>(),
-                        x.template get<nav::s_W>()(0), m_, J ? &rows : nullptr);
-    if (J != nullptr) *J << rows.d_theta, rows.d_v, rows.d_bg, rows.d_p, rows.d_s;
-    return true;
-  }
-
-  /// The same residual on any scalar (for autodiff checks).
-  template <class State>
-  bool residual(const State& x, Eigen::Matrix<typename State::Scalar, 3, 1>& r) const {
-    using T = typename State::Scalar;
-    r = wheel_residual<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                          x.template get<nav::b_g>(), x.template get<nav::p_I_W>(),
-                          x.template get<nav::s_W>()(0), m_);
-    return true;
-  }
-
-  /// The measurement.
-  const WheelMeasurement& measurement() const { return m_; }
-
- private:
-  WheelMeasurement m_;
-};
+/// Wheel NHC residual with the lever arm and scale of the measurement (held fixed).
+using WheelFactor = WheelNhcFactor<false>;
+/// Wheel NHC residual with the lever arm and scale from the state (online calibration; the
+/// measurement's p_I_W and scale are unused).
+using WheelCalibrationFactor = WheelNhcFactor<true>;
 
 /// The encoders' yaw rate against the gyro (see the file comment); informs b_g only.
 class WheelYawRateFactor {

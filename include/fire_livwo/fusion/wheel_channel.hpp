@@ -49,7 +49,6 @@ class WheelChannel {
   static constexpr bool kHasCalibration =
       State::template has<nav::p_I_W>() && State::template has<nav::s_W>();
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
-  using Covariance = Eigen::Matrix<double, State::kDof, State::kDof>;
 
   /// @param config    validated here (throws std::invalid_argument naming the key and value)
   /// @param mounting  R_I_W, p_I_W and the nominal scale from the calibration
@@ -132,15 +131,7 @@ class WheelChannel {
   /// linearised at iterate x.
   void accumulate(const State& x, int /*iteration*/, InformationAccumulator<State>& acc) {
     if (!active_ || !(weight_ > 0.0)) return;
-    if constexpr (kHasCalibration) {
-      if (config_.estimate_calibration) {
-        add_rows(WheelCalibrationFactor(m_), x, acc);
-      } else {
-        add_rows(WheelFactor(m_), x, acc);
-      }
-    } else {
-      add_rows(WheelFactor(m_), x, acc);
-    }
+    with_factor([&](const auto& f) { add_rows(f, x, acc); });
     if (config_.use_yaw_rate && yaw_rate_) {
       acc.add(WheelYawRateFactor(*yaw_rate_, yaw_sigma_, m_.timing.omega_m, m_.R_I_W), x);
     }
@@ -256,27 +247,33 @@ class WheelChannel {
     yaw_sigma_ = config_.sigma_yaw_rate_radps * inv_sqrt_w;
   }
 
-  // Whitened residual and its Jacobian over the whole tangent at x.
+  // Calls fn with this frame's NHC factor: the calibration factor when the state carries the
+  // lever arm and scale and they are estimated, the fixed one otherwise.
+  template <class Fn>
+  void with_factor(Fn&& fn) const {
+    if constexpr (kHasCalibration) {
+      if (config_.estimate_calibration) return fn(WheelCalibrationFactor(m_));
+    }
+    fn(WheelFactor(m_));
+  }
+
+  // Whitened residual and its Jacobian over the whole tangent at x (the factor's blocks
+  // scattered into place).
   Vec3d full_jacobian(const State& x, Eigen::Matrix<double, 3, State::kDof>& J) const {
     J.setZero();
-    WheelRows rows;
-    const bool calib = kHasCalibration && config_.estimate_calibration;
-    Vec3d p = m_.p_I_W;
-    double s = m_.scale;
-    if constexpr (kHasCalibration) {
-      if (calib) p = x.template get<nav::p_I_W>(), s = x.template get<nav::s_W>()(0);
-    }
-    const Vec3d r = wheel_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                                    x.template get<nav::b_g>(), p, s, m_, &rows);
-    J.template block<3, 3>(0, State::template offset<nav::R_G_I>()) = rows.d_theta;
-    J.template block<3, 3>(0, State::template offset<nav::v_G>()) = rows.d_v;
-    J.template block<3, 3>(0, State::template offset<nav::b_g>()) = rows.d_bg;
-    if constexpr (kHasCalibration) {
-      if (calib) {
-        J.template block<3, 3>(0, State::template offset<nav::p_I_W>()) = rows.d_p;
-        J.template block<3, 1>(0, State::template offset<nav::s_W>()) = rows.d_s;
+    Vec3d r = Vec3d::Zero();
+    with_factor([&](const auto& f) {
+      using F = std::decay_t<decltype(f)>;
+      using Layout = detail::ComponentLayout<State, typename F::Components>;
+      FactorResidual<F> rf;
+      FactorJacobian<F> Jf;
+      f.linearize(x, rf, &Jf);
+      r = rf;
+      for (int a = 0; a < Layout::kCount; ++a) {
+        J.middleCols(Layout::kGlobal[a], Layout::kDof[a]) =
+            Jf.middleCols(Layout::kLocal[a], Layout::kDof[a]);
       }
-    }
+    });
     return r;
   }
 
