@@ -9,7 +9,8 @@
 
 namespace fire_livwo {
 
-FrameAssembler::FrameAssembler(double max_wait_s) : max_wait_s_(max_wait_s) {
+FrameAssembler::FrameAssembler(double max_wait_s, FrameClock clock)
+    : max_wait_s_(max_wait_s), clock_(clock) {
   if (!(max_wait_s > 0.0) || !std::isfinite(max_wait_s)) {
     throw std::invalid_argument("FrameAssembler: max_wait_s must be finite and > 0, got " +
                                 std::to_string(max_wait_s));
@@ -38,6 +39,10 @@ void FrameAssembler::add(const ImuSample& s) {
 void FrameAssembler::add(const LidarScan& scan) { add(LidarScan(scan)); }
 
 void FrameAssembler::add(LidarScan&& scan) {
+  if (clock_ == FrameClock::kRadar) {
+    ++stats_.ignored_lidar_scans;
+    return;
+  }
   ++stats_.scans;
   Pending p;
   p.t_end = scan_end(scan);
@@ -47,24 +52,37 @@ void FrameAssembler::add(LidarScan&& scan) {
 }
 
 template <typename T>
-void FrameAssembler::accept(detail::SensorQueue<T>& q, T&& x, std::size_t& accepted,
+bool FrameAssembler::accept(detail::SensorQueue<T>& q, T&& x, std::size_t& accepted,
                             std::size_t& late, std::size_t& dropped) {
   if (!std::isfinite(x.t) || x.t < q.last_t) {
     ++dropped;
-    return;
+    return false;
   }
   q.last_t = x.t;
   ++accepted;
   if (x.t <= last_end_) ++late;  // its frame has left: the next one takes it
   seen(x.t);
   q.waiting.push_back(std::move(x));
+  return true;
 }
 
 void FrameAssembler::add(const RadarScan& scan) { add(RadarScan(scan)); }
 
 void FrameAssembler::add(RadarScan&& scan) {
-  accept(radar_, std::move(scan), stats_.radar_scans, stats_.late_radar_scans,
-         stats_.dropped_radar_scans);
+  const double t = scan.t;
+  const bool ok = accept(radar_, std::move(scan), stats_.radar_scans, stats_.late_radar_scans,
+                         stats_.dropped_radar_scans);
+  // Radar clock: each scan opens its own frame, ending at its stamp (a late one, stamped at or
+  // before a released frame's end, only joins the next frame as under the LiDAR clock; a scan at
+  // the same stamp as the previous one joins that one's frame).
+  const bool after_pending = scans_.empty() || t > scans_.back().t_end;
+  if (clock_ == FrameClock::kRadar && ok && t > last_end_ && after_pending) {
+    ++stats_.scans;
+    Pending p;
+    p.scan.t = t;
+    p.t_end = t;
+    scans_.push_back(std::move(p));
+  }
 }
 
 void FrameAssembler::add(const Image& image) { add(Image(image)); }
@@ -132,7 +150,10 @@ bool FrameAssembler::next(Frame& out) {
   take_imu(t_end, out.imu_covers_end, out);
   if (!out.imu_covers_end) ++stats_.uncovered;
   // Comparisons with a NaN t_end are false: such a frame takes no radar, image or wheel data.
-  take(radar_, out.t_begin, t_end, out.radar);
+  // Under the radar clock the first frame must hold its own scan, stamped at t_begin.
+  const bool own_scan_at_begin = clock_ == FrameClock::kRadar && !std::isfinite(last_end_);
+  take(radar_, own_scan_at_begin ? std::nextafter(out.t_begin, -1e300) : out.t_begin, t_end,
+       out.radar);
   take(images_, out.t_begin, t_end, out.images);
   take(wheel_, out.t_begin, t_end, out.wheel);
   if (std::isfinite(t_end) && !wheel_.waiting.empty()) out.wheel.push_back(wheel_.waiting.front());

@@ -31,6 +31,7 @@
 #include <fire_livwo/core/pose_track.hpp>
 #include <fire_livwo/core/so3.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -215,6 +216,102 @@ class DopplerExtrinsicFactor {
 
  private:
   DopplerMeasurement m_;
+};
+
+/// The radar's whole velocity (eq. (7)) and its 3×3 Jacobian blocks at (R_G_I, v_G, b_g) for a
+/// fixed R_I_R, with b = R_G_I(t)ᵀ v_G(t):
+///   ∂v_R/∂δθ = R_I_Rᵀ [b]× ΔRᵀ,   ∂v_R/∂δv_G = R_I_Rᵀ R_G_I(t)ᵀ,   ∂v_R/∂δb_g = R_I_Rᵀ [p_I_R]×.
+/// (−uᵀ times these are doppler_linearize()'s rows.) The Doppler channel's scan gate and the
+/// zero-velocity factor use them.
+struct RadarVelocityRows {
+  Vec3d v_R = Vec3d::Zero();             ///< predicted radar velocity in R [m/s]
+  Mat3d d_theta = Mat3d::Zero();         ///< ∂v_R/∂δθ of R_G_I
+  Mat3d d_v = Mat3d::Zero();             ///< ∂v_R/∂δv_G
+  Mat3d d_bg = Mat3d::Zero();            ///< ∂v_R/∂δb_g
+};
+
+/// Eq. (7) with its Jacobian blocks (see RadarVelocityRows); `timing` and `p_I_R` as in
+/// DopplerMeasurement.
+inline RadarVelocityRows radar_velocity_linearize(const Mat3d& R_G_I, const Vec3d& v_G,
+                                                  const Vec3d& b_g, const Mat3d& R_I_R,
+                                                  const Vec3d& p_I_R,
+                                                  const DopplerTiming& timing) {
+  RadarVelocityRows out;
+  const Mat3d R_t = R_G_I * timing.dR;
+  const Vec3d b = R_t.transpose() * (v_G + timing.dv_G);
+  const Vec3d omega = timing.omega_m - b_g;
+  out.v_R = R_I_R.transpose() * (b + omega.cross(p_I_R));
+  out.d_theta = R_I_R.transpose() * so3::hat(b) * timing.dR.transpose();
+  out.d_v = R_I_R.transpose() * R_t.transpose();
+  out.d_bg = R_I_R.transpose() * so3::hat(p_I_R);
+  return out;
+}
+
+/// The radar's ego velocity as one 3-DoF measurement (a zero-velocity scan: v_R = 0 with
+/// σ_zero² I; or any RANSAC + LS ego velocity with its covariance): r = W (v̂_R − v_meas),
+/// WᵀW = Σ⁻¹, over (R_G_I, v_G, b_g) with a fixed extrinsic.
+class RadarVelocityFactor {
+ public:
+  static constexpr int kResidualDim = 3;
+  using Components = ComponentList<nav::R_G_I, nav::v_G, nav::b_g>;
+
+  RadarVelocityFactor() = default;
+  /// @param v_R_meas  measured radar velocity in R [m/s]
+  /// @param cov       its covariance [m²/s²], symmetric positive definite
+  /// @param R_I_R, p_I_R  the radar mounting
+  /// @param timing    motion between the radar stamp and the frame end
+  /// @throws std::invalid_argument for a non-finite input or a covariance that is not positive
+  ///         definite.
+  RadarVelocityFactor(const Vec3d& v_R_meas, const Mat3d& cov, const Mat3d& R_I_R,
+                      const Vec3d& p_I_R, const DopplerTiming& timing)
+      : v_meas_(v_R_meas), R_I_R_(R_I_R), p_I_R_(p_I_R), timing_(timing) {
+    if (!v_R_meas.allFinite() || !cov.allFinite() || !R_I_R.allFinite() || !p_I_R.allFinite() ||
+        !timing.dR.allFinite() || !timing.dv_G.allFinite() || !timing.omega_m.allFinite()) {
+      throw std::invalid_argument("RadarVelocityFactor: an input is not finite");
+    }
+    const Eigen::LLT<Mat3d> llt(0.5 * (cov + cov.transpose()));
+    if (llt.info() != Eigen::Success) {
+      throw std::invalid_argument("RadarVelocityFactor: the covariance is not positive definite");
+    }
+    // Σ = L Lᵀ → W = L⁻¹ whitens: WᵀW = Σ⁻¹.
+    W_ = llt.matrixL().solve(Mat3d::Identity());
+  }
+
+  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g).
+  template <class State>
+  bool linearize(const State& x, FactorResidual<RadarVelocityFactor>& r,
+                 FactorJacobian<RadarVelocityFactor>* J = nullptr) const {
+    const RadarVelocityRows rows =
+        radar_velocity_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
+                                 x.template get<nav::b_g>(), R_I_R_, p_I_R_, timing_);
+    r = W_ * (rows.v_R - v_meas_);
+    if (J != nullptr) *J << W_ * rows.d_theta, W_ * rows.d_v, W_ * rows.d_bg;
+    return true;
+  }
+
+  /// The same residual on any scalar (for autodiff checks).
+  template <class State>
+  bool residual(const State& x, Eigen::Matrix<typename State::Scalar, 3, 1>& r) const {
+    using T = typename State::Scalar;
+    DopplerMeasurement m;
+    m.p_I_R = p_I_R_;
+    m.timing = timing_;
+    const Vec3<T> v_R =
+        doppler_radar_velocity<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
+                                  x.template get<nav::b_g>(), R_I_R_.cast<T>(), m);
+    r = W_.cast<T>() * (v_R - v_meas_.cast<T>());
+    return true;
+  }
+
+  /// The measured radar velocity.
+  const Vec3d& measured() const { return v_meas_; }
+
+ private:
+  Vec3d v_meas_ = Vec3d::Zero();
+  Mat3d W_ = Mat3d::Identity();
+  Mat3d R_I_R_ = Mat3d::Identity();
+  Vec3d p_I_R_ = Vec3d::Zero();
+  DopplerTiming timing_;
 };
 
 /// Robust gating of Doppler residuals against the predicted state (GaRLIO-style).

@@ -1,8 +1,11 @@
 #pragma once
 /// @file Frame assembly: turns a time-ordered stream of measurements into Frames, one per LiDAR
-/// scan. A scan is stamped with its start and arrives before the IMU samples that cover it, so it
-/// waits until an IMU sample at or after its end arrives (or until the stream ends or the IMU
-/// falls `max_wait_s` behind, when it is released flagged as not covered).
+/// scan (FrameClock::kLidar) or one per radar scan (FrameClock::kRadar, for the radar–inertial
+/// odometry: the frame ends at the radar stamp and holds that scan and an empty LiDAR scan
+/// stamped there; LiDAR scans are counted and dropped). A frame's scan is stamped with its
+/// start and arrives before the IMU samples that cover it, so it waits until an IMU sample at
+/// or after its end arrives (or until the stream ends or the IMU falls `max_wait_s` behind, when
+/// it is released flagged as not covered).
 ///
 /// Radar scans, images and wheel twists wait with it: at release a frame takes those stamped in
 /// its window (t_begin, t_end] (see Frame). One that arrives after the frame holding its stamp
@@ -22,10 +25,16 @@
 
 namespace fire_livwo {
 
+/// Which sensor's scans define the frames.
+enum class FrameClock {
+  kLidar = 0,  ///< one frame per LiDAR scan (every odometry with a LiDAR)
+  kRadar = 1   ///< one frame per radar scan, ending at its stamp (radar–inertial odometry)
+};
+
 /// Counts of what went through the assembler.
 struct FrameAssemblerStats {
   std::size_t imu_samples = 0;           ///< IMU samples received
-  std::size_t scans = 0;                 ///< LiDAR scans received
+  std::size_t scans = 0;  ///< scans that open frames (LiDAR; radar under FrameClock::kRadar)
   std::size_t frames = 0;                ///< frames released
   std::size_t uncovered = 0;             ///< frames released without IMU up to their end
   std::size_t radar_scans = 0;           ///< radar scans accepted (attached or waiting)
@@ -40,6 +49,7 @@ struct FrameAssemblerStats {
   /// Radar scans, images and wheel twists stamped at or before the first scan's start (no frame
   /// covers them; dropped).
   std::size_t before_first_frame = 0;
+  std::size_t ignored_lidar_scans = 0;  ///< LiDAR scans dropped under FrameClock::kRadar
 };
 
 namespace detail {
@@ -59,8 +69,9 @@ class FrameAssembler {
  public:
   /// @param max_wait_s a scan whose end lies this far (s) behind the newest stamp seen on any
   ///                   sensor is released even without covering IMU (a missing or stalled IMU)
+  /// @param clock      which scans define the frames
   /// @throws std::invalid_argument unless max_wait_s is finite and > 0
-  explicit FrameAssembler(double max_wait_s = 1.0);
+  explicit FrameAssembler(double max_wait_s = 1.0, FrameClock clock = FrameClock::kLidar);
 
   /// Adds an IMU sample.
   void add(const ImuSample& s);
@@ -87,6 +98,8 @@ class FrameAssembler {
   /// is ready.
   bool next(Frame& out);
 
+  /// Which scans define the frames.
+  FrameClock clock() const { return clock_; }
   /// Scans waiting for IMU.
   std::size_t pending_scans() const { return scans_.size(); }
   /// What went through.
@@ -104,12 +117,13 @@ class FrameAssembler {
   void seen(double t);
   void take_imu(double t_end, bool covered, Frame& out);
   template <typename T>
-  void accept(detail::SensorQueue<T>& q, T&& x, std::size_t& accepted, std::size_t& late,
+  bool accept(detail::SensorQueue<T>& q, T&& x, std::size_t& accepted, std::size_t& late,
               std::size_t& dropped);
   template <typename T>
   void take(detail::SensorQueue<T>& q, double t_begin, double t_end, std::vector<T>& out);
 
   double max_wait_s_;
+  FrameClock clock_;
   std::deque<ImuSample> imu_;
   std::deque<Pending> scans_;
   detail::SensorQueue<RadarScan> radar_;

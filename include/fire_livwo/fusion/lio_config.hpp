@@ -13,6 +13,7 @@
 #include <fire_livwo/detect/geometric_degeneracy.hpp>
 #include <fire_livwo/fusion/lidar_channel_config.hpp>
 #include <fire_livwo/fusion/mode_policy.hpp>
+#include <fire_livwo/fusion/radar_channel_config.hpp>
 #include <fire_livwo/fusion/tracking_monitor.hpp>
 #include <fire_livwo/fusion/wheel_channel_config.hpp>
 #include <fire_livwo/map/voxel_map_config.hpp>
@@ -42,6 +43,7 @@ struct LioConfig {
 
   LidarChannelConfig lidar;       ///< the LiDAR channel (filters, association, robust, degeneracy)
   WheelChannelConfig wheel;       ///< the wheel channel (odometries with one: LiwOdometry)
+  RadarChannelConfig radar;       ///< the radar channels (RioOdometry, LivrOdometry)
   IeskfOptions ieskf{4, 1.0e-3};  ///< iterations and convergence (FAST-LIO2: ≤ 4, 1e-3)
   VoxelMapConfig map;             ///< the VoxelMap (root voxel 0.5 m, paper §V-A)
   LioInitialSigmas initial;       ///< prior at initialisation
@@ -89,6 +91,7 @@ struct LioConfig {
       ieskf.validate();
       lidar.validate();
       wheel.validate();
+      radar.validate();
       fire_livwo::validate(map);
       detector.validate();
       policy.validate();

@@ -368,10 +368,16 @@ class Odometry {
     for_each_channel([&](auto& c) {
       if constexpr (std::decay_t<decltype(c)>::kGeometric) anchored = anchored || c.contributed();
     });
-    result.usable = result.update.updated && result.update.converged && !diverged && anchored;
+    const bool anchored_update = result.update.updated && result.update.converged && anchored;
+    // Only the velocity stage constrained the frame (see TrackingConfig::velocity_only_usable).
+    const bool velocity_only = !anchored && result.velocity_update.updated &&
+                               result.velocity_update.converged &&
+                               config_.tracking.velocity_only_usable;
+    result.usable = (anchored_update || velocity_only) && !diverged;
     FrameVerdict v;
     v.usable_update = result.usable;
-    v.degenerate = dropped || (result.geometric_evaluated && result.decision.geometric_degenerate);
+    v.degenerate = dropped || velocity_only ||
+                   (result.geometric_evaluated && result.decision.geometric_degenerate);
     v.diverged = diverged;
     v.why = to_string(result.reason);
     result.tracking = monitor_.update(v);

@@ -43,6 +43,12 @@ struct TrackingConfig {
   /// find the map again: attitude (rad), position (m).
   double lost_inflate_attitude_rad = 0.02;
   double lost_inflate_position_m = 0.3;  ///< see lost_inflate_attitude_rad (m)
+  /// A frame whose only update is the velocity stage (Doppler, wheel) counts as usable —
+  /// degraded, not lost, and its pose goes into the map. For odometries whose only geometric
+  /// sensor is the radar (`rio`): its sparse points match planes only now and then, the Doppler
+  /// bounds the drift in between, and the map must grow for the radar geometry ever to match.
+  /// False (LiDAR odometries): a pose without a geometric anchor never writes the map.
+  bool velocity_only_usable = false;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
