@@ -21,3 +21,22 @@ ego_velocity:
   inlier_threshold_mps: 0.15
   zero_velocity_threshold_mps: 0.05
   seed: 1
+# Radar → IMU, for the radar–inertial odometry (`fire_livwo run --mode rio`). The published
+# calibration (calib_ti_mmwave_rospkg.yaml: q_b_r, l_b_r) is for the TI sensor's own frame
+# (y forward, x right); the driver's cloud has x forward, y left, i.e. p_sensor = Rz(+90°)·p_cloud,
+# so R_I_R here = R(q_b_r)·Rz(+90°). With q_b_r applied to the cloud as it stands, the IMU
+# predicts the radar's velocity changes worse than a constant velocity does
+# (tests/radar/test_radar_real_bag.cpp, ConsecutiveVelocitiesAgreeWithTheIntegratedImu).
+extrinsic:
+  R_I_R:
+    - [0.690246124326, -0.715823862867, -0.105624264273]
+    - [-0.706099325573, -0.698248574504, 0.117782301843]
+    - [-0.158063374245, -0.006717555594, -0.987406119167]
+  p_I_R_m: [0.03, 0.03, -0.06]
+# The platform's IMU (an ADIS16448: datasheet 1.9e-4 rad/s/√Hz and 2.3e-3 m/s²/√Hz), inflated
+# about fivefold for handheld vibration.
+imu:
+  gyro_noise_density: 1.0e-3
+  acc_noise_density: 1.0e-2
+  gyro_bias_random_walk: 1.0e-5
+  acc_bias_random_walk: 1.0e-4

@@ -14,11 +14,13 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #include <fire_livwo/fusion/lio_odometry.hpp>
 #include <fire_livwo/fusion/liw_odometry.hpp>
+#include <fire_livwo/fusion/radar_odometry.hpp>
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/io/tum_io.hpp>
 #include <fire_livwo/map/pcd_io.hpp>
@@ -36,6 +38,7 @@ struct RunOptions {
   std::string scenario;  // built-in name or YAML file
   std::string bag;       // bag written by `fire_livwo sim`
   std::string calib;     // calibration.yaml (default: beside the bag)
+  std::string radar_config;  // a driver radar + IMU bag's front-end file (topics, fields, ...)
   std::string mode = "lio";
   std::string out;
   double max_time_s = std::numeric_limits<double>::infinity();  // stop after this data time
@@ -86,7 +89,8 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_{};
 };
 
-LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
+LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o,
+                              const std::optional<RadarConfig>& radar) {
   LioConfig c;
   c.imu_noise = cal.imu;
   c.initializer.gravity_m_s2 = cal.gravity_mps2;
@@ -107,21 +111,37 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o) {
     throw CommandError(std::string("--") + e.what(), 2);
   }
   const FusionMode m = c.policy.mode;
-  if (m != FusionMode::kLio && m != FusionMode::kLivw && m != FusionMode::kAdaptive) {
+  if (m != FusionMode::kLio && m != FusionMode::kLivw && m != FusionMode::kAdaptive &&
+      m != FusionMode::kRio && m != FusionMode::kLivr) {
     throw CommandError("--mode " + o.mode +
-                           " is not available yet (modes: lio, livw, full = LiDAR + wheel with "
-                           "the wheel switched on by D_G until radar and camera arrive)",
+                           " is not available yet (modes: lio, livw, livr, rio, full = LiDAR + "
+                           "wheel with the wheel switched on by D_G until the camera arrives)",
+                       2);
+  }
+  if (!o.radar_config.empty() && m != FusionMode::kRio) {
+    throw CommandError("--radar-config reads a radar + IMU bag: it needs --mode rio, not " + o.mode,
                        2);
   }
   c.wheel.sigma_forward_mps = cal.noise.wheel_speed_mps;
   c.wheel.sigma_yaw_rate_radps = cal.noise.wheel_yaw_rate_radps;
   c.wheel.estimate_calibration = !o.wheel_fixed_calibration;
+  c.radar.noise.range_sigma_m = cal.noise.radar_range_m;
+  c.radar.noise.azimuth_sigma_deg = cal.noise.radar_azimuth_rad * 180.0 / M_PI;
+  c.radar.noise.elevation_sigma_deg = cal.noise.radar_elevation_rad * 180.0 / M_PI;
+  c.radar.doppler_sigma_mps = cal.noise.radar_doppler_mps;
+  if (radar) {
+    c.radar.filter = radar->filter;
+    c.radar.ego_velocity = radar->ego_velocity;
+    c.radar.use_power = !radar->fields.power.empty();
+  }
   c.validate();
   return c;
 }
 
 /// True when the mode reads the wheel encoders.
 bool uses_wheel(const std::string& mode) { return mode == "livw" || mode == "full"; }
+/// True when the mode reads the radar.
+bool uses_radar(const std::string& mode) { return mode == "rio" || mode == "livr"; }
 
 template <class Odo>
 void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const RunOptions& o) {
@@ -131,7 +151,8 @@ void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const R
         Pose{gt.poses.front().q_G_I.toRotationMatrix(), gt.poses.front().p_G_I});
   }
 
-  FrameAssembler assembler;
+  // The radar–inertial odometry's frames are the radar scans.
+  FrameAssembler assembler(1.0, o.mode == "rio" ? FrameClock::kRadar : FrameClock::kLidar);
   RunRecorder recorder(gt, o.failure);
   ProgressBar progress(!o.quiet);
   const auto t_wall = std::chrono::steady_clock::now();
@@ -160,7 +181,14 @@ void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const R
                        "): the odometry needs the IMU");
   }
   if (as.scans == 0) {
-    throw CommandError(source.description + ": no LiDAR scans (topic " + BagTopics{}.lidar + ")");
+    const bool radar_clock = assembler.clock() == FrameClock::kRadar;
+    const std::string topic = !radar_clock             ? BagTopics{}.lidar
+                              : source.radar_config ? source.radar_config->bag.radar_topic
+                                                    : BagTopics{}.radar;
+    std::string why = source.description + (radar_clock ? ": no radar scans" : ": no LiDAR scans") +
+                      " (topic " + topic + ")";
+    if (!source.radar_problem().empty()) why += "; first rejected cloud: " + source.radar_problem();
+    throw CommandError(why);
   }
   if (!odometry.initialised()) {
     throw CommandError(source.description +
@@ -180,6 +208,31 @@ void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const R
   recorder.print(o.mode, source.description, o.out, source.simulated(), wall_s);
 }
 
+void print_radar(const DopplerChannel<NavState>& doppler,
+                 const RadarPointChannel<NavState>& points, const RunSource& source) {
+  const RadarFrontEndStats& fe = doppler.front_end().stats();
+  const DopplerChannelStats& ds = doppler.stats();
+  const RadarPointChannelStats& ps = points.stats();
+  std::printf(
+      "radar           %zu scans (%zu moving, %zu zero velocity, %zu without ego velocity), "
+      "%zu non-static points dropped\n",
+      fe.scans, fe.moving, fe.zero_velocity, fe.rejected, fe.outliers);
+  std::printf(
+      "doppler         %zu scans used (%zu as zero velocity), %zu gated, %zu rows; %zu points "
+      "gated\n",
+      ds.scans_used, ds.zero_velocity_used, ds.scans_gated, ds.points_used, ds.points_gated);
+  std::printf("radar geometry  %zu frames constrained, %zu too few matches, %zu points in the map\n",
+              ps.frames_used, ps.frames_too_few, ps.points_inserted);
+  if (source.radar_clouds_rejected() > 0) {
+    std::printf("radar input     %zu clouds rejected; first: %s\n", source.radar_clouds_rejected(),
+                source.radar_problem().c_str());
+  }
+  if (const RadarBagReport* rep = source.radar_bag_report()) {
+    std::printf("radar bag       %zu clouds, %zu triggers, %zu without a stamp, %zu malformed\n",
+                rep->clouds, rep->triggers, rep->skipped_no_stamp, rep->skipped_malformed);
+  }
+}
+
 void run(const RunOptions& o) {
   if (o.scenario.empty() == o.bag.empty()) {
     throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
@@ -189,11 +242,22 @@ void run(const RunOptions& o) {
   if (ec || !fs::is_directory(o.out)) {
     throw CommandError("cannot create --out folder " + o.out + ": " + ec.message(), 2);
   }
-  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, uses_wheel(o.mode));
-  const LioConfig config = odometry_config_for(source.calibration, o);
+  RunSource source = RunSource::open(o.scenario, o.bag, o.calib,
+                                     SimulatedSensors{uses_wheel(o.mode), uses_radar(o.mode)},
+                                     o.radar_config);
+  const LioConfig config = odometry_config_for(source.calibration, o, source.radar_config);
   const Calibration& cal = source.calibration;
   const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
-  if (uses_wheel(o.mode)) {
+  const RadarMounting radar_mount{cal.T_I_R.linear(), cal.T_I_R.translation()};
+  if (o.mode == "rio") {
+    RioOdometry odometry(config, radar_mount);
+    run_with(odometry, config, source, o);
+    print_radar(odometry.doppler(), odometry.radar_points(), source);
+  } else if (o.mode == "livr") {
+    LivrOdometry odometry(config, T_I_L, radar_mount);
+    run_with(odometry, config, source, o);
+    print_radar(odometry.doppler(), odometry.radar_points(), source);
+  } else if (uses_wheel(o.mode)) {
     LiwOdometry odometry(config, T_I_L, WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});
     run_with(odometry, config, source, o);
     const WheelChannelStats& ws = odometry.wheel_stats();
@@ -221,7 +285,11 @@ void add_run(CLI::App& sub) {
   sub.add_option("--calib", o->calib,
                  "calibration YAML (default: calibration.yaml beside the bag)");
   sub.add_option("--mode", o->mode,
-                 "fusion mode: lio, livw (LiDAR + wheel), full (wheel on while D_G = 1)");
+                 "fusion mode: lio, livw (LiDAR + wheel), livr (LiDAR + radar), rio (radar + IMU), "
+                 "full (wheel on while D_G = 1)");
+  sub.add_option("--radar-config", o->radar_config,
+                 "with --mode rio: read --bag as a driver's radar + IMU bag with this front-end "
+                 "file (topics, fields, filter, extrinsic, IMU noise; docs/radar.md)");
   sub.add_option("--out", o->out, "output folder")->required();
   sub.add_option("--max-time", o->max_time_s, "stop after this much data [s]")
       ->check(CLI::PositiveNumber);

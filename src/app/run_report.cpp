@@ -166,6 +166,21 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
     row.lever_arm_sigma =
         r.covariance.template block<3, 3>(l0, l0).diagonal().cwiseMax(0.0).cwiseSqrt();
   }
+  {
+    const int v0 = NavState::offset<nav::v_G>();
+    const Eigen::Vector3d v = r.state.template get<nav::v_G>();
+    row.speed = v.norm();
+    row.vel_err = (v - truth_.velocity_at(r.t)).norm();
+    row.vel_sigma_max = std::sqrt(std::max(
+        0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                 r.covariance.template block<3, 3>(v0, v0), Eigen::EigenvaluesOnly)
+                 .eigenvalues()
+                 .maxCoeff()));
+  }
+  const ChannelReport& doppler = r.channel(ChannelKind::kDoppler);
+  row.doppler_used = doppler.matched;
+  row.doppler_nis = doppler.chi2;
+  row.radar_matched = r.channel(ChannelKind::kRadar).matched;
   row.timing = r.timing;
   rows_.push_back(row);
   check_failure(r, row);
@@ -219,6 +234,22 @@ void RunRecorder::evaluate() {
     nees_in_bound_ += row.nees <= kChi2Dof3P95 ? 1 : 0;
   }
   if (scored_frames_ > 0) nees_mean_ = nees_sum / static_cast<double>(scored_frames_);
+  double ve_sum = 0.0, ve_sq = 0.0;
+  for (const FrameRow& row : rows_) {
+    if (failed_ && row.t > failure_t_) break;
+    if (std::isfinite(row.doppler_nis)) {
+      ++nis_frames_;
+      nis_in_bound_ += row.doppler_nis <= kChi2Dof3P95 ? 1 : 0;
+    }
+    if (!std::isfinite(row.vel_err) || std::string(row.status) == "initialising") continue;
+    ++vel_frames_;
+    ve_sum += row.vel_err;
+    ve_sq += row.vel_err * row.vel_err;
+  }
+  if (vel_frames_ > 0) {
+    vel_err_mean_ = ve_sum / static_cast<double>(vel_frames_);
+    vel_err_rms_ = std::sqrt(ve_sq / static_cast<double>(vel_frames_));
+  }
 }
 
 void RunRecorder::write_frames_csv(const std::string& path) const {
@@ -231,6 +262,7 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
          "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
          "iterations,converged,map_written,wheel_used,wheel_chi2,wheel_scale,wheel_scale_sigma,"
          "lever_x_m,lever_y_m,lever_z_m,lever_sigma_x_m,lever_sigma_y_m,lever_sigma_z_m,"
+         "speed_mps,vel_err_mps,vel_sigma_max_mps,doppler_used,doppler_nis,radar_matched,"
          "propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,frame_ms\n";
   char line[1024];
   for (const FrameRow& r : rows_) {
@@ -239,8 +271,8 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.3f,%.3f,%.3f,%.3f,"
         "%.3f,%.3f,%.4g,%.4g,%.4g,%d,%d,"
         "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
-        "3f,%d,%d,%d,%d,%.4g,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-        "%.3f\n",
+        "3f,%d,%d,%d,%d,%.4g,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4g,%d,"
+        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
         r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees,
         1e3 * r.att_err.x(), 1e3 * r.att_err.y(), 1e3 * r.att_err.z(), 1e3 * r.att_sigma.x(),
@@ -250,7 +282,8 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
         r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale, r.wheel_scale_sigma,
         r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(), r.lever_arm_sigma.x(),
-        r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.timing.propagate_ms, r.timing.prepare_ms,
+        r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.speed, r.vel_err, r.vel_sigma_max,
+        r.doppler_used, r.doppler_nis, r.radar_matched, r.timing.propagate_ms, r.timing.prepare_ms,
         r.timing.detect_ms, r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
   }
@@ -283,6 +316,11 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
      << ", \"nees_p_mean\": " << num(nees_mean_)
      << ", \"nees_p_within_chi2_95_pct\": " << num(percent(nees_in_bound_, scored_frames_))
      << "},\n";
+  js << "  \"velocity\": {\"frames\": " << vel_frames_
+     << ", \"err_mean_mps\": " << num(vel_err_mean_) << ", \"err_rms_mps\": " << num(vel_err_rms_)
+     << "},\n";
+  js << "  \"doppler\": {\"frames_with_nis\": " << nis_frames_
+     << ", \"nis_within_chi2_95_pct\": " << num(percent(nis_in_bound_, nis_frames_)) << "},\n";
   js << "  \"tracking\": {\"tracking\": " << n_tracking_ << ", \"degraded\": " << n_degraded_
      << ", \"lost\": " << n_lost_ << ", \"times_lost\": " << times_lost_
      << ", \"map_written\": " << n_map_written_ << "},\n";
@@ -349,8 +387,14 @@ void RunRecorder::print(const std::string& mode, const std::string& source, cons
         "(3 if consistent), %.1f %% below chi2(3, 95%%)\n",
         percent(within_3sigma_, scored_frames_), scored_frames_, nees_mean_,
         percent(nees_in_bound_, scored_frames_));
+    std::printf("velocity error  mean %.3f m/s, RMS %.3f m/s over %zu frames%s\n", vel_err_mean_,
+                vel_err_rms_, vel_frames_, failed_ ? " (up to the failure)" : "");
   } else {
     std::printf("ground truth    none beside the bag: no error figures\n");
+  }
+  if (nis_frames_ > 0) {
+    std::printf("doppler NIS     %.1f %% of %zu frames below chi2(3, 95%%)\n",
+                percent(nis_in_bound_, nis_frames_), nis_frames_);
   }
   const double rtf = lio_ms_total_ > 0.0 ? data_span_s / (1e-3 * lio_ms_total_) : 0.0;
   std::printf("realtime factor %.1f x (odometry only), %.1f x (wall, with %s)\n", rtf,

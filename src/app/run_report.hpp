@@ -64,6 +64,13 @@ struct FrameRow {
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d lever_arm_sigma =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // Velocity (NaN without ground truth) and the radar channels (0 / NaN without them).
+  double speed = 0.0;                                            ///< |v_G| estimate [m/s]
+  double vel_err = std::numeric_limits<double>::quiet_NaN();     ///< |v̂ − v_true| [m/s]
+  double vel_sigma_max = 0.0;                                    ///< worst-axis 1σ of v_G [m/s]
+  int doppler_used = 0;                                          ///< Doppler rows in the update
+  double doppler_nis = std::numeric_limits<double>::quiet_NaN();  ///< largest scan NIS (3 DoF)
+  int radar_matched = 0;                                         ///< radar point-to-plane rows
   LioStageTimes timing;
 };
 
@@ -122,6 +129,9 @@ class RunRecorder {
   OdometryMetrics metrics_;
   std::size_t scored_frames_ = 0, within_3sigma_ = 0, nees_in_bound_ = 0;
   double nees_mean_ = std::numeric_limits<double>::quiet_NaN();
+  std::size_t vel_frames_ = 0, nis_frames_ = 0, nis_in_bound_ = 0;
+  double vel_err_mean_ = std::numeric_limits<double>::quiet_NaN();
+  double vel_err_rms_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace fire_livwo::app

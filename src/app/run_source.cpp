@@ -5,6 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <variant>
+
+#include <fire_livwo/eval/interpolate.hpp>
+#include <fire_livwo/radar/radar_cloud_decoder.hpp>
 
 #include <fire_livwo/io/calibration_io.hpp>
 #include <fire_livwo/io/csv_io.hpp>
@@ -36,6 +40,39 @@ double GroundTruth::s_at(double t) const {
   return (1.0 - a) * s_m[i - 1] + a * s_m[i];
 }
 
+Eigen::Vector3d GroundTruth::velocity_at(double t) const {
+  constexpr double kH = 0.01;
+  const auto a = interpolate_pose(poses, t - kH);
+  const auto b = interpolate_pose(poses, t + kH);
+  if (!a || !b) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return (b->p_G_I - a->p_G_I) / (2.0 * kH);
+}
+
+bool RunSource::next(Measurement& m) {
+  if (sim_) return sim_->next(m);
+  if (bag_) return bag_->next(m);
+  RadarBagItem item;
+  while (radar_bag_->next(item)) {
+    if (auto* imu = std::get_if<ImuSample>(&item)) {
+      m = *imu;
+      return true;
+    }
+    const auto& cloud = std::get<PointCloudMessage>(item);
+    RadarScan scan;
+    try {
+      decode_radar_cloud(cloud, radar_config->fields, scan,
+                         "topic '" + radar_config->bag.radar_topic + "' record time " +
+                             std::to_string(cloud.record_time) + " s");
+    } catch (const std::invalid_argument& e) {
+      if (radar_rejected_++ == 0) radar_problem_ = e.what();
+      continue;
+    }
+    m = std::move(scan);
+    return true;
+  }
+  return false;
+}
+
 double RunSource::progress(double data_t) const {
   if (sim_) return sim_->progress();
   return std::isfinite(duration_s) && duration_s > 0.0 ? data_t / duration_s
@@ -43,7 +80,8 @@ double RunSource::progress(double data_t) const {
 }
 
 RunSource RunSource::open(const std::string& scenario, const std::string& bag,
-                          const std::string& calib, bool wheel) {
+                          const std::string& calib, SimulatedSensors sensors,
+                          const std::string& radar_config) {
   RunSource src;
   src.duration_s = std::numeric_limits<double>::quiet_NaN();
   if (!scenario.empty()) {
@@ -55,8 +93,8 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
     }
     SimulatorOptions so;
     so.camera = false;  // the modes so far use IMU + LiDAR (+ wheel)
-    so.radar = false;
-    so.wheel = wheel;
+    so.radar = sensors.radar;
+    so.wheel = sensors.wheel;
     src.sim_ = std::make_unique<Simulator>(sc, so);
     src.calibration = sc.calibration;
     src.description = "scenario " + sc.name;
@@ -71,6 +109,33 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
     for (const ControlPoint& c : src.sim_->control_points()) {
       src.truth.control_points.push_back(ControlPointRef{c.id, c.t, c.p_G});
     }
+  } else if (!radar_config.empty()) {
+    if (!fs::is_regular_file(bag)) throw CommandError("--bag " + bag + " does not exist", 2);
+    try {
+      src.radar_config = load_radar_config(radar_config);
+    } catch (const std::exception& e) {
+      throw CommandError(std::string("--radar-config: ") + e.what(), 2);
+    }
+    const RadarConfig& rc = *src.radar_config;
+    if (!rc.has_extrinsic) {
+      throw CommandError("--radar-config " + radar_config +
+                             ": no 'extrinsic' section (R_I_R, p_I_R_m): the odometry needs the "
+                             "radar's mounting",
+                         2);
+    }
+    if (rc.bag.imu_topic.empty()) {
+      throw CommandError("--radar-config " + radar_config +
+                             ": key 'bag.imu_topic' is empty: the odometry needs the IMU",
+                         2);
+    }
+    src.calibration.T_I_R = rc.T_I_R;
+    src.calibration.imu = rc.imu;
+    try {
+      src.radar_bag_ = std::make_unique<RadarBagReader>(bag, rc.bag);
+    } catch (const std::exception& e) {
+      throw CommandError(std::string("--bag: ") + e.what(), 2);
+    }
+    src.description = "bag " + bag + " (radar config " + radar_config + ")";
   } else {
     const fs::path bag_path(bag);
     if (!fs::is_regular_file(bag_path)) throw CommandError("--bag " + bag + " does not exist", 2);

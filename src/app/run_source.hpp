@@ -3,12 +3,15 @@
 /// `fire_livwo sim`, with its calibration and (when there is one) the ground truth.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fire_livwo/eval/odometry_metrics.hpp>
 #include <fire_livwo/eval/stamped_pose.hpp>
 #include <fire_livwo/io/bag_io.hpp>
+#include <fire_livwo/io/radar_bag_reader.hpp>
+#include <fire_livwo/io/radar_config_io.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 #include <fire_livwo/sim/simulator.hpp>
@@ -26,20 +29,32 @@ struct GroundTruth {
   void finish();
   /// Path position at t [m] (NaN outside the trajectory).
   double s_at(double t) const;
+  /// Velocity in G at t, a central difference of the poses over ±10 ms [m/s] (NaN outside).
+  Eigen::Vector3d velocity_at(double t) const;
+};
+
+/// Which sensors a simulated scenario runs besides the IMU and the LiDAR.
+struct SimulatedSensors {
+  bool wheel = false;  ///< wheel encoders
+  bool radar = false;  ///< the 4D radar
 };
 
 /// Where the measurements come from.
 class RunSource {
  public:
-  /// Opens a scenario (built-in name or YAML file) or a bag (with `calib` or the
-  /// calibration.yaml beside it). A simulated scenario runs the sensors the odometry reads:
-  /// IMU + LiDAR, and the wheel encoders when `wheel`. Throws CommandError naming the option and
-  /// the value.
+  /// Opens a scenario (built-in name or YAML file) or a bag: written by `fire_livwo sim` (with
+  /// `calib` or the calibration.yaml beside it), or — with `radar_config` — a driver's radar +
+  /// IMU bag read as that file says (topics, field mapping, trigger stamps; the extrinsic and
+  /// the IMU noise from its `extrinsic` and `imu` sections). A simulated scenario runs the
+  /// sensors the odometry reads: IMU + LiDAR and those in `sensors`. Throws CommandError naming
+  /// the option and the value.
   static RunSource open(const std::string& scenario, const std::string& bag,
-                        const std::string& calib, bool wheel = false);
+                        const std::string& calib, SimulatedSensors sensors = {},
+                        const std::string& radar_config = "");
 
-  /// The next measurement in time order; false at the end.
-  bool next(Measurement& m) { return sim_ ? sim_->next(m) : bag_->next(m); }
+  /// The next measurement in time order; false at the end. A driver radar cloud that does not
+  /// decode is skipped, counted and its first problem kept (radar_problems()).
+  bool next(Measurement& m);
   /// Fraction of the source read (NaN when unknown).
   double progress(double data_t) const;
   /// True for an in-process simulation.
@@ -49,10 +64,24 @@ class RunSource {
   Calibration calibration;  ///< sensor calibration
   GroundTruth truth;        ///< empty for a bag without ground_truth.tum beside it
   double duration_s = 0.0;  ///< data span when known (NaN otherwise)
+  /// The radar front-end file, for a driver bag read with one (else nullopt).
+  std::optional<RadarConfig> radar_config;
+
+  /// Driver radar clouds skipped because they did not decode.
+  std::size_t radar_clouds_rejected() const { return radar_rejected_; }
+  /// The driver radar bag's counts (nullptr for other sources).
+  const RadarBagReport* radar_bag_report() const {
+    return radar_bag_ ? &radar_bag_->report() : nullptr;
+  }
+  /// The first decode problem of a driver radar cloud ("" when none).
+  const std::string& radar_problem() const { return radar_problem_; }
 
  private:
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<BagReader> bag_;
+  std::unique_ptr<RadarBagReader> radar_bag_;
+  std::size_t radar_rejected_ = 0;
+  std::string radar_problem_;
 };
 
 }  // namespace fire_livwo::app

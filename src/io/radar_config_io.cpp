@@ -84,6 +84,29 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
   g.seed = static_cast<std::uint64_t>(
       e.integer_or("seed", static_cast<int>(g.seed), 0, std::numeric_limits<int>::max()));
   e.finish();
+
+  if (root.optional("extrinsic").IsDefined()) {
+    YamlMap x = root.child("extrinsic");
+    const Eigen::Matrix3d R = x.matrix("R_I_R", 3, 3);
+    const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!(ortho < 1e-6) || !(R.determinant() > 0.0)) {
+      x.fail(x.key_path("R_I_R"), "max |RᵀR − I| = " + std::to_string(ortho) +
+                                      ", det = " + std::to_string(R.determinant()),
+             "must be a rotation (orthonormal to 1e-6, det +1)");
+    }
+    c.T_I_R.linear() = R;
+    c.T_I_R.translation() = x.vec3("p_I_R_m", 100.0);
+    c.has_extrinsic = true;
+    x.finish();
+  }
+  YamlMap im = root.child_or_empty("imu");
+  ImuNoise& n = c.imu;
+  n.gyro_noise_density = im.number_or("gyro_noise_density", n.gyro_noise_density, above(0.0));
+  n.acc_noise_density = im.number_or("acc_noise_density", n.acc_noise_density, above(0.0));
+  n.gyro_bias_random_walk =
+      im.number_or("gyro_bias_random_walk", n.gyro_bias_random_walk, above(0.0));
+  n.acc_bias_random_walk = im.number_or("acc_bias_random_walk", n.acc_bias_random_walk, above(0.0));
+  im.finish();
   root.finish();
   return c;
 }

@@ -6,6 +6,10 @@
 
 #include <string>
 
+#include <Eigen/Geometry>
+
+#include <fire_livwo/core/imu_sample.hpp>
+
 #include <fire_livwo/io/radar_bag_reader.hpp>
 #include <fire_livwo/radar/ego_velocity_estimator.hpp>
 #include <fire_livwo/radar/radar_cloud_decoder.hpp>
@@ -19,6 +23,12 @@ struct RadarConfig {
   RadarFieldMapping fields;        ///< section `fields`
   RadarFilterConfig filter;        ///< section `filter`
   EgoVelocityConfig ego_velocity;  ///< section `ego_velocity`
+  /// Section `extrinsic` (optional; the radar–inertial odometry needs it): radar → IMU,
+  /// `R_I_R` (3 rows of 3, orthonormal, det +1) and `p_I_R_m` (radar origin in I).
+  bool has_extrinsic = false;
+  Eigen::Isometry3d T_I_R = Eigen::Isometry3d::Identity();  ///< radar → IMU
+  /// Section `imu` (optional): the IMU's noise densities (keys as ImuNoise's members).
+  ImuNoise imu;
 };
 
 /// Loads a radar configuration.
