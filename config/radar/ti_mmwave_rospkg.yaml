@@ -21,6 +21,15 @@ ego_velocity:
   inlier_threshold_mps: 0.15
   zero_velocity_threshold_mps: 0.05
   seed: 1
+# What the odometry's radar channels take from this file (`fire_livwo run --mode rio`).
+odometry:
+  # Per-point Doppler σ [m/s] (see `imu` below).
+  doppler_sigma_mps: 0.12
+  # Added to the scan stamps: the Doppler describes the motion about 80 ms before the frame
+  # middle. With the RIO the moving scans' Doppler NIS is smallest for -0.07 to -0.09 s before
+  # the stamp_offset_s above (at 0: mean NIS 14 and more, and the gate locks the radar out
+  # without its reset); EKF-RIO estimates this offset online on the same data.
+  time_offset_s: -0.09
 # Radar → IMU, for the radar–inertial odometry (`fire_livwo run --mode rio`). The published
 # calibration (calib_ti_mmwave_rospkg.yaml: q_b_r, l_b_r) is for the TI sensor's own frame
 # (y forward, x right); the driver's cloud has x forward, y left, i.e. p_sensor = Rz(+90°)·p_cloud,
@@ -33,10 +42,13 @@ extrinsic:
     - [-0.706099325573, -0.698248574504, 0.117782301843]
     - [-0.158063374245, -0.006717555594, -0.987406119167]
   p_I_R_m: [0.03, 0.03, -0.06]
-# The platform's IMU (an ADIS16448: datasheet 1.9e-4 rad/s/√Hz and 2.3e-3 m/s²/√Hz), inflated
-# about fivefold for handheld vibration.
+# The platform's IMU (an ADIS16448: datasheet 1.9e-4 rad/s/√Hz and 2.3e-3 m/s²/√Hz). The
+# accelerometer density is inflated to 0.06 for the handheld motion and the residual timing and
+# extrinsic errors between IMU and radar: with it and a Doppler σ of 0.12 m/s the RIO's Doppler
+# NIS over the 201 moving scans has mean 2.9 (3 if consistent), 93 % inside χ²(3, 95 %); with
+# 0.01 and 0.05 m/s the mean was 14 and the gate locked the radar out.
 imu:
   gyro_noise_density: 1.0e-3
-  acc_noise_density: 1.0e-2
+  acc_noise_density: 6.0e-2
   gyro_bias_random_walk: 1.0e-5
   acc_bias_random_walk: 1.0e-4

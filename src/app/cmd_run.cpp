@@ -133,6 +133,8 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o,
     c.radar.filter = radar->filter;
     c.radar.ego_velocity = radar->ego_velocity;
     c.radar.use_power = !radar->fields.power.empty();
+    c.radar.doppler_sigma_mps = radar->doppler_sigma_mps;
+    c.radar.time_offset_s = radar->time_offset_s;
   }
   c.validate();
   return c;

@@ -107,6 +107,10 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
       im.number_or("gyro_bias_random_walk", n.gyro_bias_random_walk, above(0.0));
   n.acc_bias_random_walk = im.number_or("acc_bias_random_walk", n.acc_bias_random_walk, above(0.0));
   im.finish();
+  YamlMap od = root.child_or_empty("odometry");
+  c.doppler_sigma_mps = od.number_or("doppler_sigma_mps", c.doppler_sigma_mps, above(0.0));
+  c.time_offset_s = od.number_or("time_offset_s", c.time_offset_s, Range{-1.0, 1.0});
+  od.finish();
   root.finish();
   return c;
 }

@@ -39,6 +39,7 @@ struct DopplerChannelStats {
   std::size_t scans_used = 0;           ///< scans that entered an update
   std::size_t zero_velocity_used = 0;   ///< ... of them as a zero-velocity measurement
   std::size_t scans_gated = 0;          ///< scans dropped by the ego-velocity gate
+  std::size_t gate_resets = 0;          ///< gated scans taken after gate_reset_scans in a row
   std::size_t scans_without_ego = 0;    ///< scans without a usable ego velocity (skipped)
   std::size_t points_used = 0;          ///< Doppler rows that entered updates
   std::size_t points_gated = 0;         ///< static points dropped by the per-point gate
@@ -104,14 +105,29 @@ class DopplerChannel {
       J.template middleCols<3>(State::template offset<nav::b_g>()) = pred.d_bg;
       const Mat3d JPJ = ctx.P != nullptr ? Mat3d(J * (*ctx.P) * J.transpose()) : Mat3d::Zero();
       const Vec3d e = ego.v_R - pred.v_R;
-      const Eigen::LDLT<Mat3d> ldlt(JPJ + ego.cov);
+      // The ego velocity's covariance at the σ_d the rows will use (its LS covariance is
+      // σ̂²(HᵀH)⁻¹: rescaled to σ_d², it is the rows' own information — gate and update agree).
+      const double sigma_d = row_sigma(ego, c) * inv_sqrt_w;
+      const Mat3d cov_ego =
+          ego.zero_velocity() || !(ego.residual_sigma_mps > 0.0)
+              ? Mat3d(ego.cov / weight_)
+              : Mat3d(ego.cov * (sigma_d * sigma_d) /
+                      (ego.residual_sigma_mps * ego.residual_sigma_mps));
+      const Eigen::LDLT<Mat3d> ldlt(JPJ + cov_ego);
       const double d2 = e.dot(ldlt.solve(e));
       last_nis_.push_back(ScanNis{s.t, d2, ego.zero_velocity()});
       if (!(d2 <= worst)) worst = d2;  // the largest (NaN-safe)
       if (!std::isfinite(d2) || d2 > c.scan_gate_chi2) {
-        ++stats_.scans_gated;
-        continue;
+        // Gate lock-out: when every scan disagrees for a while, the prediction is what is wrong
+        // (a velocity that drifted while the radar was gated): take the scan anyway.
+        if (!(c.gate_reset_scans > 0 && gated_in_row_ >= c.gate_reset_scans && std::isfinite(d2))) {
+          ++stats_.scans_gated;
+          ++gated_in_row_;
+          continue;
+        }
+        ++stats_.gate_resets;
       }
+      gated_in_row_ = 0;
       if (ego.zero_velocity()) {
         zero_.emplace_back(Vec3d::Zero(), ego.cov / weight_, mount_.R_I_R, mount_.p_I_R, s.timing);
         ++stats_.zero_velocity_used;
@@ -175,15 +191,18 @@ class DopplerChannel {
     return m;
   }
 
+  // σ_d of a scan's rows before the weight: the floor, or the inliers' σ̂ when larger.
+  static double row_sigma(const EgoVelocityResult& ego, const RadarChannelConfig& c) {
+    return std::max(c.doppler_sigma_mps,
+                    c.doppler_sigma_from_residuals ? ego.residual_sigma_mps : 0.0);
+  }
+
   // The scan's static points that pass the point gate, evenly thinned to max_doppler_points.
   void add_points(const ProcessedRadarScan& s, const Vec3d& v_pred, const Mat3d& JPJ,
                   const RadarChannelConfig& c, double inv_sqrt_w, ChannelReport& report) {
     const EgoVelocityResult& ego = s.output.ego;
     const std::vector<RadarPoint>& pts = s.output.scan.points;
-    const double sigma = std::max(c.doppler_sigma_mps, c.doppler_sigma_from_residuals
-                                                           ? ego.residual_sigma_mps
-                                                           : 0.0) *
-                         inv_sqrt_w;
+    const double sigma = row_sigma(ego, c) * inv_sqrt_w;
     const std::size_t n = ego.inliers;
     const std::size_t cap =
         c.max_doppler_points > 0 ? static_cast<std::size_t>(c.max_doppler_points) : n;
@@ -228,6 +247,7 @@ class DopplerChannel {
   std::vector<ScanNis> last_nis_;
   double weight_ = 0.0;
   bool used_ = false;
+  int gated_in_row_ = 0;  // consecutive scans the gate dropped
   DopplerChannelStats stats_;
   Matrix6 zero_info_ = Matrix6::Zero();
 };

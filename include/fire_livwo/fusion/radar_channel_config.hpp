@@ -39,6 +39,9 @@ struct RadarChannelConfig {
   /// The scan's gate: its ego velocity's squared Mahalanobis distance from the predicted v_R
   /// (3 DoF, covariance J P Jᵀ + Σ_ego) above this drops the whole scan (16.27 = χ²₃ at 99.9 %).
   double scan_gate_chi2 = 16.27;
+  /// Gate lock-out guard: after this many scans in a row dropped by the scan gate, the next one
+  /// is taken whatever its NIS (0: never) — the prediction, not the radar, is then wrong.
+  int gate_reset_scans = 5;
   /// At most this many inlier points per scan enter the update (evenly spaced; 0 = all): the
   /// information saturates, the cost does not.
   int max_doppler_points = 100;
@@ -79,6 +82,8 @@ struct RadarChannelConfig {
                     "must be finite and > 0");
     detail::require(pos(scan_gate_chi2), kOwner, "scan_gate_chi2", scan_gate_chi2,
                     "must be finite and > 0");
+    detail::require(gate_reset_scans >= 0, kOwner, "gate_reset_scans", gate_reset_scans,
+                    "must be >= 0 (0: never)");
     detail::require(max_doppler_points >= 0, kOwner, "max_doppler_points", max_doppler_points,
                     "must be >= 0 (0: all)");
     detail::require(nonneg(residual_variance_floor_m2), kOwner, "residual_variance_floor_m2",

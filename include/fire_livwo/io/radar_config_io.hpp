@@ -29,6 +29,11 @@ struct RadarConfig {
   Eigen::Isometry3d T_I_R = Eigen::Isometry3d::Identity();  ///< radar → IMU
   /// Section `imu` (optional): the IMU's noise densities (keys as ImuNoise's members).
   ImuNoise imu;
+  /// Section `odometry` (optional): what the odometry's radar channels take from this file —
+  /// `doppler_sigma_mps`, the per-point Doppler σ floor [m/s], and `time_offset_s`, added to
+  /// every scan stamp on top of bag.stamp_offset_s [s] (RadarChannelConfig's keys).
+  double doppler_sigma_mps = 0.05;
+  double time_offset_s = 0.0;  ///< see doppler_sigma_mps
 };
 
 /// Loads a radar configuration.
