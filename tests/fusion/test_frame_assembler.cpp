@@ -280,3 +280,50 @@ TEST(FrameAssembler, MeasurementVariantDispatchesToEverySensor) {
 
 }  // namespace
 }  // namespace fire_livwo
+
+namespace fire_livwo {
+namespace {
+
+TEST(FrameAssembler, RadarClockMakesOneFramePerRadarScan) {
+  FrameAssembler a(1.0, FrameClock::kRadar);
+  for (int k = 0; k <= 40; ++k) a.add(imu_at(0.01 * k));  // 0 .. 0.40 s
+  a.add(scan_at(0.05, 0.1));                             // a LiDAR scan: not a frame here
+  a.add(radar_at(0.10));
+  a.add(radar_at(0.20));
+  a.add(radar_at(0.20));  // same stamp: joins the 0.20 frame
+  a.add(radar_at(0.15));  // before the previous one: dropped
+  a.add(radar_at(0.30));
+  Frame f;
+  std::vector<Frame> frames;
+  while (a.next(f)) frames.push_back(f);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_DOUBLE_EQ(frames[0].t_end, 0.10);
+  ASSERT_EQ(frames[0].radar.size(), 1u);  // the first frame holds its own scan
+  EXPECT_DOUBLE_EQ(frames[0].scan.t, 0.10);
+  EXPECT_TRUE(frames[0].scan.points.empty());
+  EXPECT_TRUE(frames[0].imu_covers_end);
+  EXPECT_DOUBLE_EQ(frames[1].t_begin, 0.10);
+  EXPECT_DOUBLE_EQ(frames[1].t_end, 0.20);
+  EXPECT_EQ(frames[1].radar.size(), 2u);
+  EXPECT_EQ(frames[2].radar.size(), 1u);
+  EXPECT_DOUBLE_EQ(frames[2].radar[0].t, 0.30);
+  EXPECT_EQ(a.stats().ignored_lidar_scans, 1u);
+  EXPECT_EQ(a.stats().dropped_radar_scans, 1u);
+  EXPECT_EQ(a.stats().scans, 3u);
+  EXPECT_EQ(a.stats().before_first_frame, 0u);
+  EXPECT_EQ(a.clock(), FrameClock::kRadar);
+}
+
+TEST(FrameAssembler, RadarClockWaitsForTheImu) {
+  FrameAssembler a(1.0, FrameClock::kRadar);
+  a.add(imu_at(0.0));
+  a.add(radar_at(0.10));
+  Frame f;
+  EXPECT_FALSE(a.next(f));  // no IMU at or after 0.10 yet
+  a.add(imu_at(0.11));
+  ASSERT_TRUE(a.next(f));
+  EXPECT_EQ(f.imu.size(), 2u);
+}
+
+}  // namespace
+}  // namespace fire_livwo

@@ -117,7 +117,8 @@ class DopplerChannel {
       const double d2 = e.dot(ldlt.solve(e));
       last_nis_.push_back(ScanNis{s.t, d2, ego.zero_velocity()});
       if (!(d2 <= worst)) worst = d2;  // the largest (NaN-safe)
-      if (!std::isfinite(d2) || d2 > c.scan_gate_chi2) {
+      const bool gated = !std::isfinite(d2) || d2 > c.scan_gate_chi2;
+      if (gated) {
         // Gate lock-out: when every scan disagrees for a while, the prediction is what is wrong
         // (a velocity that drifted while the radar was gated): take the scan anyway.
         if (!(c.gate_reset_scans > 0 && gated_in_row_ >= c.gate_reset_scans && std::isfinite(d2))) {
@@ -135,7 +136,9 @@ class DopplerChannel {
         report.matched_first += 1;
         continue;
       }
-      add_points(s, pred.v_R, JPJ, c, inv_sqrt_w, report);
+      // A scan taken by the lock-out reset skips the point gate too (it would drop every point
+      // for the same reason); its RANSAC inliers are the static points.
+      add_points(s, pred.v_R, JPJ, c, inv_sqrt_w, !gated, report);
     }
     report.chi2 = worst;
     report.suppressed = points_.empty() && zero_.empty();
@@ -199,7 +202,8 @@ class DopplerChannel {
 
   // The scan's static points that pass the point gate, evenly thinned to max_doppler_points.
   void add_points(const ProcessedRadarScan& s, const Vec3d& v_pred, const Mat3d& JPJ,
-                  const RadarChannelConfig& c, double inv_sqrt_w, ChannelReport& report) {
+                  const RadarChannelConfig& c, double inv_sqrt_w, bool point_gate,
+                  ChannelReport& report) {
     const EgoVelocityResult& ego = s.output.ego;
     const std::vector<RadarPoint>& pts = s.output.scan.points;
     const double sigma = row_sigma(ego, c) * inv_sqrt_w;
@@ -229,7 +233,7 @@ class DopplerChannel {
       const double var_h = m.u_R.dot(JPJ * m.u_R);
       DopplerGateConfig gate;
       gate.max_normalized_innovation = c.doppler_point_gate;
-      if (!doppler_point_passes(h, m.range_rate_mps, sigma, var_h, gate)) {
+      if (point_gate && !doppler_point_passes(h, m.range_rate_mps, sigma, var_h, gate)) {
         ++stats_.points_gated;
         continue;
       }
