@@ -35,9 +35,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RunOptions {
-  std::string scenario;  // built-in name or YAML file
-  std::string bag;       // bag written by `fire_livwo sim`
-  std::string calib;     // calibration.yaml (default: beside the bag)
+  std::string scenario;      // built-in name or YAML file
+  std::string bag;           // bag written by `fire_livwo sim`
+  std::string calib;         // calibration.yaml (default: beside the bag)
   std::string radar_config;  // a driver radar + IMU bag's front-end file (topics, fields, ...)
   std::string mode = "lio";
   std::string out;
@@ -184,7 +184,7 @@ void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const R
   }
   if (as.scans == 0) {
     const bool radar_clock = assembler.clock() == FrameClock::kRadar;
-    const std::string topic = !radar_clock             ? BagTopics{}.lidar
+    const std::string topic = !radar_clock          ? BagTopics{}.lidar
                               : source.radar_config ? source.radar_config->bag.radar_topic
                                                     : BagTopics{}.radar;
     std::string why = source.description + (radar_clock ? ": no radar scans" : ": no LiDAR scans") +
@@ -210,8 +210,8 @@ void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const R
   recorder.print(o.mode, source.description, o.out, source.simulated(), wall_s);
 }
 
-void print_radar(const DopplerChannel<NavState>& doppler,
-                 const RadarPointChannel<NavState>& points, const RunSource& source) {
+void print_radar(const DopplerChannel<NavState>& doppler, const RadarPointChannel<NavState>& points,
+                 const RunSource& source) {
   const RadarFrontEndStats& fe = doppler.front_end().stats();
   const DopplerChannelStats& ds = doppler.stats();
   const RadarPointChannelStats& ps = points.stats();
@@ -223,8 +223,9 @@ void print_radar(const DopplerChannel<NavState>& doppler,
       "doppler         %zu scans used (%zu as zero velocity), %zu gated, %zu rows; %zu points "
       "gated\n",
       ds.scans_used, ds.zero_velocity_used, ds.scans_gated, ds.points_used, ds.points_gated);
-  std::printf("radar geometry  %zu frames constrained, %zu too few matches, %zu points in the map\n",
-              ps.frames_used, ps.frames_too_few, ps.points_inserted);
+  std::printf(
+      "radar geometry  %zu frames constrained, %zu too few matches, %zu points in the map\n",
+      ps.frames_used, ps.frames_too_few, ps.points_inserted);
   if (source.radar_clouds_rejected() > 0) {
     std::printf("radar input     %zu clouds rejected; first: %s\n", source.radar_clouds_rejected(),
                 source.radar_problem().c_str());
@@ -244,9 +245,9 @@ void run(const RunOptions& o) {
   if (ec || !fs::is_directory(o.out)) {
     throw CommandError("cannot create --out folder " + o.out + ": " + ec.message(), 2);
   }
-  RunSource source = RunSource::open(o.scenario, o.bag, o.calib,
-                                     SimulatedSensors{uses_wheel(o.mode), uses_radar(o.mode)},
-                                     o.radar_config);
+  RunSource source =
+      RunSource::open(o.scenario, o.bag, o.calib,
+                      SimulatedSensors{uses_wheel(o.mode), uses_radar(o.mode)}, o.radar_config);
   const LioConfig config = odometry_config_for(source.calibration, o, source.radar_config);
   const Calibration& cal = source.calibration;
   const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};

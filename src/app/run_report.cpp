@@ -171,11 +171,11 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
     const Eigen::Vector3d v = r.state.template get<nav::v_G>();
     row.speed = v.norm();
     row.vel_err = (v - truth_.velocity_at(r.t)).norm();
-    row.vel_sigma_max = std::sqrt(std::max(
-        0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
-                 r.covariance.template block<3, 3>(v0, v0), Eigen::EigenvaluesOnly)
-                 .eigenvalues()
-                 .maxCoeff()));
+    row.vel_sigma_max = std::sqrt(
+        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                          r.covariance.template block<3, 3>(v0, v0), Eigen::EigenvaluesOnly)
+                          .eigenvalues()
+                          .maxCoeff()));
   }
   const ChannelReport& doppler = r.channel(ChannelKind::kDoppler);
   row.doppler_used = doppler.matched;

@@ -65,12 +65,12 @@ struct FrameRow {
   Eigen::Vector3d lever_arm_sigma =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   // Velocity (NaN without ground truth) and the radar channels (0 / NaN without them).
-  double speed = 0.0;                                            ///< |v_G| estimate [m/s]
-  double vel_err = std::numeric_limits<double>::quiet_NaN();     ///< |v̂ − v_true| [m/s]
-  double vel_sigma_max = 0.0;                                    ///< worst-axis 1σ of v_G [m/s]
-  int doppler_used = 0;                                          ///< Doppler rows in the update
+  double speed = 0.0;                                             ///< |v_G| estimate [m/s]
+  double vel_err = std::numeric_limits<double>::quiet_NaN();      ///< |v̂ − v_true| [m/s]
+  double vel_sigma_max = 0.0;                                     ///< worst-axis 1σ of v_G [m/s]
+  int doppler_used = 0;                                           ///< Doppler rows in the update
   double doppler_nis = std::numeric_limits<double>::quiet_NaN();  ///< largest scan NIS (3 DoF)
-  int radar_matched = 0;                                         ///< radar point-to-plane rows
+  int radar_matched = 0;                                          ///< radar point-to-plane rows
   LioStageTimes timing;
 };
 

@@ -90,9 +90,10 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
     const Eigen::Matrix3d R = x.matrix("R_I_R", 3, 3);
     const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (!(ortho < 1e-6) || !(R.determinant() > 0.0)) {
-      x.fail(x.key_path("R_I_R"), "max |RᵀR − I| = " + std::to_string(ortho) +
-                                      ", det = " + std::to_string(R.determinant()),
-             "must be a rotation (orthonormal to 1e-6, det +1)");
+      x.fail(
+          x.key_path("R_I_R"),
+          "max |RᵀR − I| = " + std::to_string(ortho) + ", det = " + std::to_string(R.determinant()),
+          "must be a rotation (orthonormal to 1e-6, det +1)");
     }
     c.T_I_R.linear() = R;
     c.T_I_R.translation() = x.vec3("p_I_R_m", 100.0);

@@ -46,6 +46,14 @@ if(EXISTS "${ti}" AND FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   set_tests_properties(cli_ego_velocity_on_the_real_ti_bag PROPERTIES
     PASS_REGULAR_EXPRESSION
     "scans +412 \\(usable 412: moving 201, zero velocity 211.*mean v_x +\\+0\\.5[0-9][0-9] m/s")
+  # run --mode rio: the radar–inertial odometry through the whole bag (408 radar frames).
+  add_test(NAME cli_run_rio_on_the_real_ti_bag
+           COMMAND fire_livwo_cli run --mode rio --bag "${ti}" --quiet
+                   --radar-config "${PROJECT_SOURCE_DIR}/config/radar/ti_mmwave_rospkg.yaml"
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/ti_rio")
+  set_tests_properties(cli_run_rio_on_the_real_ti_bag PROPERTIES
+    PASS_REGULAR_EXPRESSION
+    "mode +rio +\\(completed\\).*0 lost.*radar +408 scans \\(201 moving, 207 zero velocity")
   add_test(NAME cli_ego_velocity_names_the_missing_doppler_field
            COMMAND fire_livwo_cli ego-velocity --bag "${ti}" --config "${data}/radar_wrong_field.yaml"
                    --out "${CMAKE_CURRENT_BINARY_DIR}/ti_wrong_field.csv")

@@ -155,8 +155,8 @@ TEST(RadarVelocityFactor, JacobiansMatchAutodiffAndNumeric) {
   timing.omega_m = fl::Vec3d(0.4, -0.7, 1.1);
   fl::Mat3d cov;
   cov << 4e-4, 1e-4, 0.0, 1e-4, 9e-4, -2e-4, 0.0, -2e-4, 1.6e-3;
-  const fl::RadarVelocityFactor f(fl::Vec3d(1.2, -0.3, 0.1), cov, kR_I_R, fl::Vec3d(0.3, -0.2, 0.15),
-                                  timing);
+  const fl::RadarVelocityFactor f(fl::Vec3d(1.2, -0.3, 0.1), cov, kR_I_R,
+                                  fl::Vec3d(0.3, -0.2, 0.15), timing);
   EXPECT_TRUE(fl::testing::factor_jacobians_match_everywhere<fl::NavState>(f));
   EXPECT_TRUE(fl::testing::factor_jacobians_match_everywhere<fl::NavState>(f, 5));
 }
@@ -168,9 +168,9 @@ TEST(RadarVelocityFactor, WhitensWithTheCovarianceAndAgreesWithTheDopplerRows) {
   x.get<fl::nav::v_G>() = fl::Vec3d(0.8, 0.3, -0.1);
   x.get<fl::nav::R_G_I>() = fl::so3::Exp(fl::Vec3d(0.1, -0.2, 0.4));
   const fl::DopplerMeasurement m = measurement(fl::Vec3d(2.0, 1.0, 0.5), 0.0, 1.0);
-  const fl::RadarVelocityRows rows = fl::radar_velocity_linearize(
-      x.get<fl::nav::R_G_I>(), x.get<fl::nav::v_G>(), x.get<fl::nav::b_g>(), kR_I_R, m.p_I_R,
-      m.timing);
+  const fl::RadarVelocityRows rows =
+      fl::radar_velocity_linearize(x.get<fl::nav::R_G_I>(), x.get<fl::nav::v_G>(),
+                                   x.get<fl::nav::b_g>(), kR_I_R, m.p_I_R, m.timing);
   fl::DopplerRows d;
   fl::doppler_linearize(x.get<fl::nav::R_G_I>(), x.get<fl::nav::v_G>(), x.get<fl::nav::b_g>(),
                         kR_I_R, m, &d);
@@ -179,13 +179,13 @@ TEST(RadarVelocityFactor, WhitensWithTheCovarianceAndAgreesWithTheDopplerRows) {
   EXPECT_LT((-m.u_R.transpose() * rows.d_v - d.d_r_d_v).norm(), 1e-12);
   EXPECT_LT((-m.u_R.transpose() * rows.d_bg - d.d_r_d_bg).norm(), 1e-12);
   // σ = 0.1 m/s per axis: r = (v̂ − v)/0.1.
-  const fl::RadarVelocityFactor f(rows.v_R - fl::Vec3d(0.1, 0.0, 0.0),
-                                  fl::Mat3d::Identity() * 0.01, kR_I_R, m.p_I_R, m.timing);
+  const fl::RadarVelocityFactor f(rows.v_R - fl::Vec3d(0.1, 0.0, 0.0), fl::Mat3d::Identity() * 0.01,
+                                  kR_I_R, m.p_I_R, m.timing);
   fl::FactorResidual<fl::RadarVelocityFactor> r;
   ASSERT_TRUE(f.linearize(x, r));
   EXPECT_NEAR(r(0), 1.0, 1e-9);
   EXPECT_NEAR(r.tail<2>().norm(), 0.0, 1e-9);
-  EXPECT_THROW(fl::RadarVelocityFactor(fl::Vec3d::Zero(), -fl::Mat3d::Identity(), kR_I_R,
-                                       m.p_I_R, m.timing),
-               std::invalid_argument);
+  EXPECT_THROW(
+      fl::RadarVelocityFactor(fl::Vec3d::Zero(), -fl::Mat3d::Identity(), kR_I_R, m.p_I_R, m.timing),
+      std::invalid_argument);
 }

@@ -118,8 +118,8 @@ TEST(DopplerChannel, ZeroVelocityScanIsOneThreeDofMeasurement) {
   EXPECT_EQ(report.matched, 1);  // one measurement, not one row per point
   EXPECT_LT(filter.state().get<fl::nav::v_G>().norm(), 0.03);
   // σ_zero = 0.025 m/s per axis bounds what one scan can claim.
-  const double sv = std::sqrt(filter.covariance()(State::offset<fl::nav::v_G>(),
-                                                  State::offset<fl::nav::v_G>()));
+  const double sv =
+      std::sqrt(filter.covariance()(State::offset<fl::nav::v_G>(), State::offset<fl::nav::v_G>()));
   EXPECT_GT(sv, 0.02);
   EXPECT_LT(sv, 0.025);
 }

@@ -287,7 +287,7 @@ namespace {
 TEST(FrameAssembler, RadarClockMakesOneFramePerRadarScan) {
   FrameAssembler a(1.0, FrameClock::kRadar);
   for (int k = 0; k <= 40; ++k) a.add(imu_at(0.01 * k));  // 0 .. 0.40 s
-  a.add(scan_at(0.05, 0.1));                             // a LiDAR scan: not a frame here
+  a.add(scan_at(0.05, 0.1));                              // a LiDAR scan: not a frame here
   a.add(radar_at(0.10));
   a.add(radar_at(0.20));
   a.add(radar_at(0.20));  // same stamp: joins the 0.20 frame

@@ -80,9 +80,9 @@ TEST(RioRealBag, RunsTheWholeBagConsistently) {
   process();
 
   const double in_bound = static_cast<double>(moving_in_bound) / static_cast<double>(moving);
-  std::cout << "[ figures  ] " << frames << " frames over " << last_t - first_t
-            << " s, max speed " << max_speed << " m/s, Doppler NIS inside chi2(3, 95%) on "
-            << 100.0 * in_bound << " % of " << moving << " moving scans, radar geometry on "
+  std::cout << "[ figures  ] " << frames << " frames over " << last_t - first_t << " s, max speed "
+            << max_speed << " m/s, Doppler NIS inside chi2(3, 95%) on " << 100.0 * in_bound
+            << " % of " << moving << " moving scans, radar geometry on "
             << odo.radar_points().stats().frames_used << " frames\n";
   EXPECT_GE(frames, 400u);
   EXPECT_GT(last_t - first_t, 39.0);

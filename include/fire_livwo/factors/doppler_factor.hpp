@@ -224,18 +224,17 @@ class DopplerExtrinsicFactor {
 /// (−uᵀ times these are doppler_linearize()'s rows.) The Doppler channel's scan gate and the
 /// zero-velocity factor use them.
 struct RadarVelocityRows {
-  Vec3d v_R = Vec3d::Zero();             ///< predicted radar velocity in R [m/s]
-  Mat3d d_theta = Mat3d::Zero();         ///< ∂v_R/∂δθ of R_G_I
-  Mat3d d_v = Mat3d::Zero();             ///< ∂v_R/∂δv_G
-  Mat3d d_bg = Mat3d::Zero();            ///< ∂v_R/∂δb_g
+  Vec3d v_R = Vec3d::Zero();      ///< predicted radar velocity in R [m/s]
+  Mat3d d_theta = Mat3d::Zero();  ///< ∂v_R/∂δθ of R_G_I
+  Mat3d d_v = Mat3d::Zero();      ///< ∂v_R/∂δv_G
+  Mat3d d_bg = Mat3d::Zero();     ///< ∂v_R/∂δb_g
 };
 
 /// Eq. (7) with its Jacobian blocks (see RadarVelocityRows); `timing` and `p_I_R` as in
 /// DopplerMeasurement.
 inline RadarVelocityRows radar_velocity_linearize(const Mat3d& R_G_I, const Vec3d& v_G,
                                                   const Vec3d& b_g, const Mat3d& R_I_R,
-                                                  const Vec3d& p_I_R,
-                                                  const DopplerTiming& timing) {
+                                                  const Vec3d& p_I_R, const DopplerTiming& timing) {
   RadarVelocityRows out;
   const Mat3d R_t = R_G_I * timing.dR;
   const Vec3d b = R_t.transpose() * (v_G + timing.dv_G);

@@ -36,13 +36,13 @@ namespace fire_livwo {
 
 /// What the Doppler channel did over a run.
 struct DopplerChannelStats {
-  std::size_t scans_used = 0;           ///< scans that entered an update
-  std::size_t zero_velocity_used = 0;   ///< ... of them as a zero-velocity measurement
-  std::size_t scans_gated = 0;          ///< scans dropped by the ego-velocity gate
-  std::size_t gate_resets = 0;          ///< gated scans taken after gate_reset_scans in a row
-  std::size_t scans_without_ego = 0;    ///< scans without a usable ego velocity (skipped)
-  std::size_t points_used = 0;          ///< Doppler rows that entered updates
-  std::size_t points_gated = 0;         ///< static points dropped by the per-point gate
+  std::size_t scans_used = 0;          ///< scans that entered an update
+  std::size_t zero_velocity_used = 0;  ///< ... of them as a zero-velocity measurement
+  std::size_t scans_gated = 0;         ///< scans dropped by the ego-velocity gate
+  std::size_t gate_resets = 0;         ///< gated scans taken after gate_reset_scans in a row
+  std::size_t scans_without_ego = 0;   ///< scans without a usable ego velocity (skipped)
+  std::size_t points_used = 0;         ///< Doppler rows that entered updates
+  std::size_t points_gated = 0;        ///< static points dropped by the per-point gate
 };
 
 /// The Doppler channel over states holding (R_G_I, v_G, b_g); see the file comment.
@@ -96,9 +96,9 @@ class DopplerChannel {
         continue;
       }
       report.offered += static_cast<int>(ego.inliers);
-      const RadarVelocityRows pred =
-          radar_velocity_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                                   x.template get<nav::b_g>(), mount_.R_I_R, mount_.p_I_R, s.timing);
+      const RadarVelocityRows pred = radar_velocity_linearize(
+          x.template get<nav::R_G_I>(), x.template get<nav::v_G>(), x.template get<nav::b_g>(),
+          mount_.R_I_R, mount_.p_I_R, s.timing);
       RowJ J = RowJ::Zero();
       J.template middleCols<3>(State::template offset<nav::R_G_I>()) = pred.d_theta;
       J.template middleCols<3>(State::template offset<nav::v_G>()) = pred.d_v;
@@ -108,11 +108,10 @@ class DopplerChannel {
       // The ego velocity's covariance at the σ_d the rows will use (its LS covariance is
       // σ̂²(HᵀH)⁻¹: rescaled to σ_d², it is the rows' own information — gate and update agree).
       const double sigma_d = row_sigma(ego, c) * inv_sqrt_w;
-      const Mat3d cov_ego =
-          ego.zero_velocity() || !(ego.residual_sigma_mps > 0.0)
-              ? Mat3d(ego.cov / weight_)
-              : Mat3d(ego.cov * (sigma_d * sigma_d) /
-                      (ego.residual_sigma_mps * ego.residual_sigma_mps));
+      const Mat3d cov_ego = ego.zero_velocity() || !(ego.residual_sigma_mps > 0.0)
+                                ? Mat3d(ego.cov / weight_)
+                                : Mat3d(ego.cov * (sigma_d * sigma_d) /
+                                        (ego.residual_sigma_mps * ego.residual_sigma_mps));
       const Eigen::LDLT<Mat3d> ldlt(JPJ + cov_ego);
       const double d2 = e.dot(ldlt.solve(e));
       last_nis_.push_back(ScanNis{s.t, d2, ego.zero_velocity()});

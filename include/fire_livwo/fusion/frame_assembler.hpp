@@ -33,13 +33,13 @@ enum class FrameClock {
 
 /// Counts of what went through the assembler.
 struct FrameAssemblerStats {
-  std::size_t imu_samples = 0;           ///< IMU samples received
-  std::size_t scans = 0;  ///< scans that open frames (LiDAR; radar under FrameClock::kRadar)
-  std::size_t frames = 0;                ///< frames released
-  std::size_t uncovered = 0;             ///< frames released without IMU up to their end
-  std::size_t radar_scans = 0;           ///< radar scans accepted (attached or waiting)
-  std::size_t images = 0;                ///< images accepted
-  std::size_t wheel_twists = 0;          ///< wheel twists accepted
+  std::size_t imu_samples = 0;   ///< IMU samples received
+  std::size_t scans = 0;         ///< scans that open frames (LiDAR; radar under FrameClock::kRadar)
+  std::size_t frames = 0;        ///< frames released
+  std::size_t uncovered = 0;     ///< frames released without IMU up to their end
+  std::size_t radar_scans = 0;   ///< radar scans accepted (attached or waiting)
+  std::size_t images = 0;        ///< images accepted
+  std::size_t wheel_twists = 0;  ///< wheel twists accepted
   std::size_t late_radar_scans = 0;      ///< accepted after their frame left: in the next one
   std::size_t late_images = 0;           ///< likewise for images
   std::size_t late_wheel_twists = 0;     ///< likewise for wheel twists

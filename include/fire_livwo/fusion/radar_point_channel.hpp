@@ -226,8 +226,7 @@ class RadarPointChannel {
         continue;
       }
       assoc_.push_back(Association{p_I_[i], out.normal_G, out.center_G,
-                                   p_I_[i].cross(R.transpose() * out.normal_G),
-                                   1.0 / out.sigma_m});
+                                   p_I_[i].cross(R.transpose() * out.normal_G), 1.0 / out.sigma_m});
     }
   }
 
