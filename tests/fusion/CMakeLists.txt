@@ -34,6 +34,7 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_summary.cmake)
   add_test(NAME fire_livwo_run_unknown_mode
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
-                   --mode livr --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)
-  set_tests_properties(fire_livwo_run_unknown_mode PROPERTIES WILL_FAIL TRUE)
+                   --mode livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)
+  set_tests_properties(fire_livwo_run_unknown_mode PROPERTIES
+    PASS_REGULAR_EXPRESSION "--mode livrw is not available yet")
 endif()
