@@ -77,6 +77,8 @@ class DopplerChannel {
     report.kind = kKind;
     report.weight = weight_;
     report.chi2 = std::numeric_limits<double>::quiet_NaN();
+    report.offered = 0;
+    report.matched_first = 0;
     points_.clear();
     zero_.clear();
     used_ = false;
