@@ -54,6 +54,8 @@ struct RunOptions {
   bool map_error_offset_only = false;   // the common map error without its rotation
   bool map_error_uncorrelated = false;  // the map's position error independent of the prior
   bool wheel_fixed_calibration = false;
+  bool radar_points_off =
+      false;  // livr/rio: no radar point-to-plane rows, no radar points in the map
   bool map_error_heading_inherited = false;  // the map's heading error inherited too  // wheel
                                              // lever arm and scale held at the calibration
 };
@@ -129,6 +131,10 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o,
   c.radar.noise.azimuth_sigma_deg = cal.noise.radar_azimuth_rad * 180.0 / M_PI;
   c.radar.noise.elevation_sigma_deg = cal.noise.radar_elevation_rad * 180.0 / M_PI;
   c.radar.doppler_sigma_mps = cal.noise.radar_doppler_mps;
+  if (o.radar_points_off) {
+    c.radar.insert_into_map = false;
+    c.radar.min_matched_points = std::numeric_limits<int>::max();  // never constrains
+  }
   if (radar) {
     c.radar.filter = radar->filter;
     c.radar.ego_velocity = radar->ego_velocity;
@@ -326,6 +332,9 @@ void add_run(CLI::App& sub) {
                "the map's position error independent of the pose prior (Woodbury bound)");
   sub.add_flag("--map-error-heading-inherited", o->map_error_heading_inherited,
                "the map's heading error inherited with its position (default: independent)");
+  sub.add_flag(
+      "--radar-points-off", o->radar_points_off,
+      "livr / rio: Doppler only (no radar point-to-plane rows, no radar points in the map)");
   sub.add_flag("--wheel-fixed-calibration", o->wheel_fixed_calibration,
                "wheel lever arm and scale held at the calibration (not estimated online)");
   sub.callback([o] { run(*o); });
