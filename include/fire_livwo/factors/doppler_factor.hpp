@@ -37,6 +37,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace fire_livwo {
 namespace nav {
@@ -129,74 +130,47 @@ inline void check_doppler_measurement(const DopplerMeasurement& m) {
 }
 }  // namespace detail
 
-/// Doppler residual over (R_G_I, v_G, b_g) with a fixed extrinsic rotation R_I_R.
-class DopplerFactor {
+/// Doppler residual of one static point. kExtrinsic = false: over (R_G_I, v_G, b_g) with a fixed
+/// extrinsic rotation R_I_R (DopplerFactor); true: over (R_G_I, v_G, b_g, R_I_R) with the rotation
+/// a state component, ExtendState<NavState, nav::R_I_R> (DopplerExtrinsicFactor). One
+/// linearisation (doppler_linearize) and one templated residual serve both.
+template <bool kExtrinsic>
+class DopplerPointFactor {
  public:
   static constexpr int kResidualDim = 1;
-  using Components = ComponentList<nav::R_G_I, nav::v_G, nav::b_g>;
+  using Components =
+      std::conditional_t<kExtrinsic, ComponentList<nav::R_G_I, nav::v_G, nav::b_g, nav::R_I_R>,
+                         ComponentList<nav::R_G_I, nav::v_G, nav::b_g>>;
 
-  DopplerFactor() = default;
+  DopplerPointFactor() = default;
+  /// Fixed extrinsic rotation (DopplerFactor).
   /// @throws std::invalid_argument naming the value for a non-unit direction, σ ≤ 0 or a
   ///         non-finite input.
-  DopplerFactor(const DopplerMeasurement& m, const Mat3d& R_I_R) : m_(m), R_I_R_(R_I_R) {
+  template <bool E = kExtrinsic, std::enable_if_t<!E, int> = 0>
+  DopplerPointFactor(const DopplerMeasurement& m, const Mat3d& R_I_R) : m_(m), R_I_R_(R_I_R) {
     detail::check_doppler_measurement(m);
     if (!R_I_R.allFinite()) throw std::invalid_argument("DopplerFactor: R_I_R is not finite");
   }
-
-  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g).
-  template <class State>
-  bool linearize(const State& x, FactorResidual<DopplerFactor>& r,
-                 FactorJacobian<DopplerFactor>* J = nullptr) const {
-    DopplerRows rows;
-    r(0) = doppler_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                             x.template get<nav::b_g>(), R_I_R_, m_, J ? &rows : nullptr);
-    if (J != nullptr) *J << rows.d_r_d_theta, rows.d_r_d_v, rows.d_r_d_bg;
-    return true;
-  }
-
-  /// The same residual on any scalar (for autodiff checks).
-  template <class State>
-  bool residual(const State& x, Eigen::Matrix<typename State::Scalar, 1, 1>& r) const {
-    using T = typename State::Scalar;
-    const Vec3<T> v_R =
-        doppler_radar_velocity<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                                  x.template get<nav::b_g>(), R_I_R_.cast<T>(), m_);
-    r(0) = (-m_.u_R.cast<T>().dot(v_R) - T(m_.range_rate_mps)) / T(m_.sigma_mps);
-    return true;
-  }
-
-  /// The measurement.
-  const DopplerMeasurement& measurement() const { return m_; }
-  /// The fixed extrinsic rotation.
-  const Mat3d& R_I_R() const { return R_I_R_; }
-
- private:
-  DopplerMeasurement m_;
-  Mat3d R_I_R_ = Mat3d::Identity();
-};
-
-/// Doppler residual over (R_G_I, v_G, b_g, R_I_R): the extrinsic rotation as a state component
-/// (ExtendState<NavState, nav::R_I_R>).
-class DopplerExtrinsicFactor {
- public:
-  static constexpr int kResidualDim = 1;
-  using Components = ComponentList<nav::R_G_I, nav::v_G, nav::b_g, nav::R_I_R>;
-
-  DopplerExtrinsicFactor() = default;
-  /// @throws std::invalid_argument as DopplerFactor.
-  explicit DopplerExtrinsicFactor(const DopplerMeasurement& m) : m_(m) {
+  /// Extrinsic rotation from the state (DopplerExtrinsicFactor). @throws as above.
+  template <bool E = kExtrinsic, std::enable_if_t<E, int> = 0>
+  explicit DopplerPointFactor(const DopplerMeasurement& m) : m_(m) {
     detail::check_doppler_measurement(m);
   }
 
-  /// Whitened residual and its Jacobian over (δθ, δv_G, δb_g, δφ).
+  /// Whitened residual and its Jacobian over the components.
   template <class State>
-  bool linearize(const State& x, FactorResidual<DopplerExtrinsicFactor>& r,
-                 FactorJacobian<DopplerExtrinsicFactor>* J = nullptr) const {
+  bool linearize(const State& x, FactorResidual<DopplerPointFactor>& r,
+                 FactorJacobian<DopplerPointFactor>* J = nullptr) const {
     DopplerRows rows;
     r(0) = doppler_linearize(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                             x.template get<nav::b_g>(), x.template get<nav::R_I_R>(), m_,
-                             J ? &rows : nullptr);
-    if (J != nullptr) *J << rows.d_r_d_theta, rows.d_r_d_v, rows.d_r_d_bg, rows.d_r_d_phi;
+                             x.template get<nav::b_g>(), R_I_R_of(x), m_, J ? &rows : nullptr);
+    if (J != nullptr) {
+      if constexpr (kExtrinsic) {
+        *J << rows.d_r_d_theta, rows.d_r_d_v, rows.d_r_d_bg, rows.d_r_d_phi;
+      } else {
+        *J << rows.d_r_d_theta, rows.d_r_d_v, rows.d_r_d_bg;
+      }
+    }
     return true;
   }
 
@@ -206,17 +180,40 @@ class DopplerExtrinsicFactor {
     using T = typename State::Scalar;
     const Vec3<T> v_R =
         doppler_radar_velocity<T>(x.template get<nav::R_G_I>(), x.template get<nav::v_G>(),
-                                  x.template get<nav::b_g>(), x.template get<nav::R_I_R>(), m_);
+                                  x.template get<nav::b_g>(), R_I_R_of(x), m_);
     r(0) = (-m_.u_R.cast<T>().dot(v_R) - T(m_.range_rate_mps)) / T(m_.sigma_mps);
     return true;
   }
 
   /// The measurement.
   const DopplerMeasurement& measurement() const { return m_; }
+  /// The fixed extrinsic rotation (DopplerFactor only).
+  template <bool E = kExtrinsic, std::enable_if_t<!E, int> = 0>
+  const Mat3d& R_I_R() const {
+    return R_I_R_;
+  }
 
  private:
+  // R_I_R on the state's scalar: the state's component, or the fixed rotation cast to it.
+  template <class State>
+  auto R_I_R_of(const State& x) const {
+    using T = typename State::Scalar;
+    if constexpr (kExtrinsic) {
+      return Mat3<T>(x.template get<nav::R_I_R>());
+    } else {
+      return Mat3<T>(R_I_R_.cast<T>());
+    }
+  }
+
   DopplerMeasurement m_;
+  Mat3d R_I_R_ = Mat3d::Identity();  // kExtrinsic = false only
 };
+
+/// Doppler residual over (R_G_I, v_G, b_g) with a fixed extrinsic rotation R_I_R.
+using DopplerFactor = DopplerPointFactor<false>;
+/// Doppler residual over (R_G_I, v_G, b_g, R_I_R): the extrinsic rotation as a state component
+/// (ExtendState<NavState, nav::R_I_R>).
+using DopplerExtrinsicFactor = DopplerPointFactor<true>;
 
 /// The radar's whole velocity (eq. (7)) and its 3×3 Jacobian blocks at (R_G_I, v_G, b_g) for a
 /// fixed R_I_R, with b = R_G_I(t)ᵀ v_G(t):
