@@ -174,6 +174,16 @@ class DegeneracyProjection {
   const Matrix6& projector() const { return P_; }
   /// The characteristic range L used (m).
   double range_m() const { return range_m_; }
+  /// Writes the decision into a channel's report (ChannelReport: dropped_directions,
+  /// weakest_direction, condition, eigenvalues, range_m).
+  template <class Report>
+  void describe(Report& report) const {
+    report.dropped_directions = dropped();
+    report.weakest_direction = weakest_direction();
+    report.condition = condition();
+    report.eigenvalues << rotation().eigenvalues, translation().eigenvalues;
+    report.range_m = range_m();
+  }
   /// True when H was finite and analysed.
   bool analysed() const { return analysed_; }
 

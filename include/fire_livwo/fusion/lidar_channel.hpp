@@ -6,9 +6,9 @@
 /// (degeneracy_projection.hpp): the channel reduces its rows to one 6×6 pose block and hands the
 /// filter only the directions the geometry constrains.
 ///
-/// Residual r = nᵀ(R_G_I·ᴵp + p_G_I − q)/σ, ∂r/∂δθ = (ᴵp × R_G_Iᵀn)ᵀ/σ, ∂r/∂δp = nᵀ/σ — the
-/// PointToPlaneFactor's linearisation (factors/point_to_plane_factor.hpp, Jacobian-tested), with
-/// weights and the projection applied to the reduced block.
+/// Rows: point_plane_rows.hpp (the PointToPlaneFactor's linearisation, shared with the radar
+/// point channel), with the noise scale, the projection and the map error applied to the reduced
+/// block.
 
 #include <fire_livwo/core/information_accumulator.hpp>
 #include <fire_livwo/core/navigation_state.hpp>
@@ -16,6 +16,7 @@
 #include <fire_livwo/fusion/channel.hpp>
 #include <fire_livwo/fusion/degeneracy_projection.hpp>
 #include <fire_livwo/fusion/lidar_preprocessor.hpp>
+#include <fire_livwo/fusion/point_plane_rows.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
 #include <fire_livwo/map/point_plane_association.hpp>
 #include <fire_livwo/map/voxel_map.hpp>
@@ -122,11 +123,7 @@ class LidarChannel {
     suppressed_ = report.matched_first < config_.min_matched_points ||
                   report.match_ratio() < config_.min_match_ratio;
     report.suppressed = suppressed_;
-    report.dropped_directions = projection_.dropped();
-    report.weakest_direction = projection_.weakest_direction();
-    report.condition = projection_.condition();
-    report.eigenvalues << projection_.rotation().eigenvalues, projection_.translation().eigenvalues;
-    report.range_m = projection_.range_m();
+    projection_.describe(report);
     return true;
   }
 
@@ -143,38 +140,21 @@ class LidarChannel {
     if (iteration > 0) associate(x);
     const Mat3d& R = x.template get<nav::R_G_I>();
     const Vec3d& t = x.template get<nav::p_G_I>();
-    Matrix6 H = Matrix6::Zero();
-    Vector6 g = Vector6::Zero();
-    double sum_w = 0.0, cost = 0.0;  // Σ w, Σ w r²
-    const double c = config_.robust.cauchy_scale;
-    for (const Association& a : assoc_) {
-      const double r = a.inv_sigma * a.n.dot(R * a.p_I + t - a.q);
-      if (!std::isfinite(r)) continue;
-      const double w = c > 0.0 ? 1.0 / (1.0 + (r / c) * (r / c)) : 1.0;
-      Vector6 J;
-      J.template head<3>() = a.inv_sigma * a.p_I.cross(R.transpose() * a.n);
-      J.template tail<3>() = a.inv_sigma * a.n;
-      H.noalias() += w * J * J.transpose();
-      g.noalias() += (w * r) * J;
-      sum_w += w;
-      cost += w * r * r;
-    }
+    const PointPlaneBlock b = point_plane_block(assoc_, R, t, config_.robust.cauchy_scale);
     const int rows = static_cast<int>(assoc_.size());
-    if (rows == 0 || !(sum_w > 0.0)) return;
-    noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, cost / sum_w) : 1.0;
+    if (rows == 0 || !(b.sum_w > 0.0)) return;
+    noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, b.cost / b.sum_w) : 1.0;
     const double k = weight_ / noise_scale_;
     final_matched_ = rows;
-    H *= k;
-    g *= k;
-    Matrix6 Hp = projection_.project_information(H);
-    Vector6 gp = projection_.project_gradient(g);
+    Matrix6 Hp = projection_.project_information(k * b.H);
+    Vector6 gp = projection_.project_gradient(k * b.g);
     if (config_.map_error_common && map_relative_) {
       marginalise_independent(P_tilt_, Hp, gp);
       map_relative_position(R, t, Hp, gp);
     } else if (config_.map_error_common) {
       marginalise_independent(map_pose_cov_, Hp, gp);
     }
-    acc.template add_information<PoseComponents>(Hp, gp, k * cost, rows, rows);
+    acc.template add_information<PoseComponents>(Hp, gp, k * b.cost, rows, rows);
   }
 
   /// After the update: the report's final counts.

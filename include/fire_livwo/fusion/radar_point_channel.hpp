@@ -8,8 +8,8 @@
 /// information enters the detector's O_G, and it inserts its points into the map with the radar
 /// noise model, tagged PointSource::kRadar.
 ///
-/// Residual r = nᵀ(R_G_I·ᴵp + p_G_I − q)/σ, ∂r/∂δθ = (ᴵp × R_G_Iᵀn)ᵀ/σ, ∂r/∂δp = nᵀ/σ — the
-/// PointToPlaneFactor's linearisation (factors/point_to_plane_factor.hpp, Jacobian-tested); σ²
+/// Rows: point_plane_rows.hpp (the PointToPlaneFactor's linearisation, shared with the LiDAR
+/// channel); σ²
 /// holds the point's radar noise, the plane's own uncertainty, the plane's scan-pose term
 /// (independent per point: radar rows are few and noisy) and `residual_variance_floor_m2`.
 
@@ -17,6 +17,7 @@
 #include <fire_livwo/core/navigation_state.hpp>
 #include <fire_livwo/fusion/channel.hpp>
 #include <fire_livwo/fusion/degeneracy_projection.hpp>
+#include <fire_livwo/fusion/point_plane_rows.hpp>
 #include <fire_livwo/fusion/radar_frame_processor.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
 #include <fire_livwo/map/point_plane_association.hpp>
@@ -103,11 +104,7 @@ class RadarPointChannel {
     suppressed_ = report.matched_first < config().min_matched_points;
     if (suppressed_) ++stats_.frames_too_few;
     report.suppressed = suppressed_;
-    report.dropped_directions = projection_.dropped();
-    report.weakest_direction = projection_.weakest_direction();
-    report.condition = projection_.condition();
-    report.eigenvalues << projection_.rotation().eigenvalues, projection_.translation().eigenvalues;
-    report.range_m = projection_.range_m();
+    projection_.describe(report);
     return true;
   }
 
@@ -121,30 +118,13 @@ class RadarPointChannel {
   void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
     if (suppressed_ || !(weight_ > 0.0) || map_ == nullptr) return;
     if (iteration > 0) associate(x);
-    const Mat3d& R = x.template get<nav::R_G_I>();
-    const Vec3d& t = x.template get<nav::p_G_I>();
-    Matrix6 H = Matrix6::Zero();
-    Vector6 g = Vector6::Zero();
-    double cost = 0.0;
-    const double c = config().cauchy_scale;
-    int rows = 0;
-    for (const Association& a : assoc_) {
-      const double r = a.inv_sigma * a.n.dot(R * a.p_I + t - a.q);
-      if (!std::isfinite(r)) continue;
-      const double w = weight_ * (c > 0.0 ? 1.0 / (1.0 + (r / c) * (r / c)) : 1.0);
-      Vector6 J;
-      J.template head<3>() = a.inv_sigma * a.p_I.cross(R.transpose() * a.n);
-      J.template tail<3>() = a.inv_sigma * a.n;
-      H.noalias() += w * J * J.transpose();
-      g.noalias() += (w * r) * J;
-      cost += w * r * r;
-      ++rows;
-    }
-    final_matched_ = rows;
-    if (rows == 0) return;
-    const Matrix6 Hp = projection_.project_information(H);
-    const Vector6 gp = projection_.project_gradient(g);
-    acc.template add_information<PoseComponents>(Hp, gp, cost, rows, rows);
+    const PointPlaneBlock b = point_plane_block(
+        assoc_, x.template get<nav::R_G_I>(), x.template get<nav::p_G_I>(), config().cauchy_scale);
+    final_matched_ = b.rows;
+    if (b.rows == 0) return;
+    const Matrix6 Hp = projection_.project_information(weight_ * b.H);
+    const Vector6 gp = projection_.project_gradient(weight_ * b.g);
+    acc.template add_information<PoseComponents>(Hp, gp, weight_ * b.cost, b.rows, b.rows);
   }
 
   /// After the update: the report's final counts.
