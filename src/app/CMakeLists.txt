@@ -6,12 +6,14 @@ if(NOT CLI11_FOUND)
   return()
 endif()
 file(GLOB FIRE_LIVWO_APP_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
+find_package(Threads REQUIRED)
 add_executable(fire_livwo_cli main.cpp command_registry.cpp run_source.cpp run_report.cpp
-  ${FIRE_LIVWO_APP_COMMANDS})
+  run_options.cpp mode_run.cpp mode_table.cpp ${FIRE_LIVWO_APP_COMMANDS})
 set_target_properties(fire_livwo_cli PROPERTIES OUTPUT_NAME fire_livwo
                       RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 target_include_directories(fire_livwo_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(fire_livwo_cli PRIVATE CLI11::CLI11 fire_livwo::core fire_livwo::factors)
+target_link_libraries(fire_livwo_cli PRIVATE CLI11::CLI11 fire_livwo::core fire_livwo::factors
+                      Threads::Threads)
 # Link every module that was built; a command's source includes only what it needs.
 get_property(modules GLOBAL PROPERTY FIRE_LIVWO_MODULES)
 foreach(m IN LISTS modules)

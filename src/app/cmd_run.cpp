@@ -3,7 +3,9 @@
 /// DIR/map.pcd, DIR/frames.csv (one row per frame: status, tracking, error and σ against ground
 /// truth, NEES, O_G / D_G, degenerate direction, counts, timing) and DIR/summary.json (keys in
 /// docs/lio.md); a progress bar on stderr; the figures on stdout at the end. The failure
-/// criterion and the scoring up to the failure are in run_report.hpp.
+/// criterion and the scoring up to the failure are in run_report.hpp. With `--modes a,b,...`
+/// (or `--all-modes`) the stream is simulated or read once and fanned out to one thread per
+/// mode; each writes DIR/<mode>/ and the comparison table goes to DIR/modes.md and modes.csv.
 
 #include <CLI/CLI.hpp>
 
@@ -12,53 +14,24 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <string>
-
-#include <fire_livwo/fusion/frame_assembler.hpp>
-#include <fire_livwo/fusion/lio_odometry.hpp>
-#include <fire_livwo/fusion/liw_odometry.hpp>
-#include <fire_livwo/fusion/radar_odometry.hpp>
-#include <fire_livwo/io/bag_io.hpp>
-#include <fire_livwo/io/tum_io.hpp>
-#include <fire_livwo/map/pcd_io.hpp>
+#include <thread>
+#include <vector>
 
 #include "command_registry.hpp"
-#include "run_report.hpp"
+#include "measurement_fanout.hpp"
+#include "mode_run.hpp"
+#include "mode_table.hpp"
+#include "run_options.hpp"
 #include "run_source.hpp"
 
 namespace fire_livwo::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunOptions {
-  std::string scenario;      // built-in name or YAML file
-  std::string bag;           // bag written by `fire_livwo sim`
-  std::string calib;         // calibration.yaml (default: beside the bag)
-  std::string radar_config;  // a driver radar + IMU bag's front-end file (topics, fields, ...)
-  std::string mode = "lio";
-  std::string out;
-  double max_time_s = std::numeric_limits<double>::infinity();  // stop after this data time
-  bool quiet = false;
-  FailureCriterion failure;
-  // Odometry overrides (NaN / 0: keep the default).
-  double downsample_m = std::numeric_limits<double>::quiet_NaN();
-  int max_points = 0;
-  double min_intensity = 0.0;
-  double min_range_m = std::numeric_limits<double>::quiet_NaN();
-  bool plain_update = false;  // degeneracy-aware update off (the plain update, for comparison)
-  bool map_error_independent = false;   // the map's pose term as independent per-point noise
-  bool map_error_offset_only = false;   // the common map error without its rotation
-  bool map_error_uncorrelated = false;  // the map's position error independent of the prior
-  bool wheel_fixed_calibration = false;
-  bool radar_points_off =
-      false;  // livr/rio: no radar point-to-plane rows, no radar points in the map
-  bool map_error_heading_inherited = false;  // the map's heading error inherited too  // wheel
-                                             // lever arm and scale held at the calibration
-};
 
 /// Progress bar on stderr, redrawn at most 4 times a second.
 class ProgressBar {
@@ -82,6 +55,16 @@ class ProgressBar {
     }
     std::fflush(stderr);
   }
+  /// Without frame figures (several modes run at once).
+  void update_stream(double fraction, double t_s, bool force = false) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    std::fprintf(stderr, "\r stream %5.1f %%  t %7.1f s ",
+                 100.0 * std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0), t_s);
+    std::fflush(stderr);
+  }
   void done() {
     if (enabled_) std::fprintf(stderr, "\n");
   }
@@ -91,154 +74,103 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_{};
 };
 
-LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o,
-                              const std::optional<RadarConfig>& radar) {
-  LioConfig c;
-  c.imu_noise = cal.imu;
-  c.initializer.gravity_m_s2 = cal.gravity_mps2;
-  c.lidar.noise.range_sigma_m = cal.noise.lidar_range_m;
-  c.lidar.noise.bearing_sigma_deg = cal.noise.lidar_bearing_rad * 180.0 / M_PI;
-  if (std::isfinite(o.downsample_m)) c.lidar.downsample_voxel_m = o.downsample_m;
-  if (o.max_points > 0) c.lidar.max_update_points = o.max_points;
-  c.lidar.min_intensity = o.min_intensity;
-  if (std::isfinite(o.min_range_m)) c.lidar.min_range_m = o.min_range_m;
-  c.lidar.degeneracy.enabled = !o.plain_update;
-  c.lidar.map_error_common = !o.map_error_independent;
-  c.lidar.map_error_rotation = !o.map_error_offset_only;
-  c.lidar.map_error_correlated = !o.map_error_uncorrelated;
-  c.lidar.map_error_inherit_heading = o.map_error_heading_inherited;
-  try {
-    c.policy.mode = parse_fusion_mode(o.mode);
-  } catch (const std::invalid_argument& e) {
-    throw CommandError(std::string("--") + e.what(), 2);
+void create_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw CommandError("cannot create --out folder " + dir.string() + ": " + ec.message(), 2);
   }
-  const FusionMode m = c.policy.mode;
-  if (m != FusionMode::kLio && m != FusionMode::kLivw && m != FusionMode::kAdaptive &&
-      m != FusionMode::kRio && m != FusionMode::kLivr) {
-    throw CommandError("--mode " + o.mode +
-                           " is not available yet (modes: lio, livw, livr, rio, full = LiDAR + "
-                           "wheel with the wheel switched on by D_G until the camera arrives)",
-                       2);
-  }
-  if (!o.radar_config.empty() && m != FusionMode::kRio) {
-    throw CommandError("--radar-config reads a radar + IMU bag: it needs --mode rio, not " + o.mode,
-                       2);
-  }
-  c.wheel.sigma_forward_mps = cal.noise.wheel_speed_mps;
-  c.wheel.sigma_yaw_rate_radps = cal.noise.wheel_yaw_rate_radps;
-  c.wheel.estimate_calibration = !o.wheel_fixed_calibration;
-  c.radar.noise.range_sigma_m = cal.noise.radar_range_m;
-  c.radar.noise.azimuth_sigma_deg = cal.noise.radar_azimuth_rad * 180.0 / M_PI;
-  c.radar.noise.elevation_sigma_deg = cal.noise.radar_elevation_rad * 180.0 / M_PI;
-  c.radar.doppler_sigma_mps = cal.noise.radar_doppler_mps;
-  if (o.radar_points_off) {
-    c.radar.insert_into_map = false;
-    c.radar.min_matched_points = std::numeric_limits<int>::max();  // never constrains
-  }
-  if (radar) {
-    c.radar.filter = radar->filter;
-    c.radar.ego_velocity = radar->ego_velocity;
-    c.radar.use_power = !radar->fields.power.empty();
-    c.radar.doppler_sigma_mps = radar->doppler_sigma_mps;
-    c.radar.time_offset_s = radar->time_offset_s;
-  }
-  c.validate();
-  return c;
 }
 
-/// True when the mode reads the wheel encoders.
-bool uses_wheel(const std::string& mode) { return mode == "livw" || mode == "full"; }
-/// True when the mode reads the radar.
-bool uses_radar(const std::string& mode) { return mode == "rio" || mode == "livr"; }
-
-template <class Odo>
-void run_with(Odo& odometry, const LioConfig& config, RunSource& source, const RunOptions& o) {
-  const GroundTruth& gt = source.truth;
-  if (gt.available()) {
-    odometry.set_initial_pose(
-        Pose{gt.poses.front().q_G_I.toRotationMatrix(), gt.poses.front().p_G_I});
-  }
-
-  // The radar–inertial odometry's frames are the radar scans.
-  FrameAssembler assembler(1.0, o.mode == "rio" ? FrameClock::kRadar : FrameClock::kLidar);
-  RunRecorder recorder(gt, o.failure);
+/// One mode, fed straight from the source.
+void run_one(const std::string& mode, const RunOptions& o, RunSource& source) {
+  ModeRun run(mode, o, source);
   ProgressBar progress(!o.quiet);
-  const auto t_wall = std::chrono::steady_clock::now();
   Measurement m;
-  LioFrame frame;
   double data_t = 0.0;
   while (source.next(m)) {
     data_t = stamp_of(m);
     if (data_t > o.max_time_s) break;
-    assembler.add(std::move(m));
-    while (assembler.next(frame)) {
-      recorder.record(odometry.process(frame));
-      progress.update(source.progress(data_t), data_t, recorder.frames(), recorder.last_frame_ms());
-    }
+    run.add(std::move(m));
+    progress.update(source.progress(data_t), data_t, run.recorder().frames(),
+                    run.recorder().last_frame_ms());
   }
-  assembler.finish();
-  while (assembler.next(frame)) recorder.record(odometry.process(frame));
-  progress.update(1.0, data_t, recorder.frames(), recorder.last_frame_ms(), true);
+  run.finish();
+  progress.update(1.0, data_t, run.recorder().frames(), run.recorder().last_frame_ms(), true);
   progress.done();
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall).count();
-
-  const FrameAssemblerStats& as = assembler.stats();
-  if (as.imu_samples == 0) {
-    throw CommandError(source.description + ": no IMU samples (topic " + BagTopics{}.imu +
-                       "): the odometry needs the IMU");
-  }
-  if (as.scans == 0) {
-    const bool radar_clock = assembler.clock() == FrameClock::kRadar;
-    const std::string topic = !radar_clock          ? BagTopics{}.lidar
-                              : source.radar_config ? source.radar_config->bag.radar_topic
-                                                    : BagTopics{}.radar;
-    std::string why = source.description + (radar_clock ? ": no radar scans" : ": no LiDAR scans") +
-                      " (topic " + topic + ")";
-    if (!source.radar_problem().empty()) why += "; first rejected cloud: " + source.radar_problem();
-    throw CommandError(why);
-  }
-  if (!odometry.initialised()) {
-    throw CommandError(source.description +
-                       ": the IMU never stood still long enough to initialise (" +
-                       std::to_string(config.initializer.window_samples) + " samples)");
-  }
-
-  const fs::path out(o.out);
-  write_tum((out / "trajectory.tum").string(), recorder.estimate());
-  if (source.simulated()) write_tum((out / "ground_truth.tum").string(), gt.poses);
-  save_map_pcd((out / "map.pcd").string(), odometry.map());
-  recorder.evaluate();
-  recorder.write_frames_csv((out / "frames.csv").string());
-  const VoxelMapStats ms = odometry.map().stats();
-  recorder.write_summary_json((out / "summary.json").string(), o.mode, source.description, wall_s,
-                              ms.root_voxels, ms.planes, ms.points);
-  recorder.print(o.mode, source.description, o.out, source.simulated(), wall_s);
+  run.write_outputs(o.out);
+  run.print(o.out);
 }
 
-void print_radar(const DopplerChannel<NavState>& doppler, const RadarPointChannel<NavState>& points,
-                 const RunSource& source) {
-  const RadarFrontEndStats& fe = doppler.front_end().stats();
-  const DopplerChannelStats& ds = doppler.stats();
-  const RadarPointChannelStats& ps = points.stats();
-  std::printf(
-      "radar           %zu scans (%zu moving, %zu zero velocity, %zu without ego velocity), "
-      "%zu non-static points dropped\n",
-      fe.scans, fe.moving, fe.zero_velocity, fe.rejected, fe.outliers);
-  std::printf(
-      "doppler         %zu scans used (%zu as zero velocity), %zu gated, %zu rows; %zu points "
-      "gated\n",
-      ds.scans_used, ds.zero_velocity_used, ds.scans_gated, ds.points_used, ds.points_gated);
-  std::printf(
-      "radar geometry  %zu frames constrained, %zu too few matches, %zu points in the map\n",
-      ps.frames_used, ps.frames_too_few, ps.points_inserted);
-  if (source.radar_clouds_rejected() > 0) {
-    std::printf("radar input     %zu clouds rejected; first: %s\n", source.radar_clouds_rejected(),
-                source.radar_problem().c_str());
+/// Several modes on one stream: the source is read (simulated) once on this thread and every
+/// measurement is handed to each mode's thread; each mode writes DIR/<mode>/, then the table.
+void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSource& source) {
+  std::vector<std::unique_ptr<ModeRun>> runs;
+  for (const std::string& mode : modes) runs.push_back(std::make_unique<ModeRun>(mode, o, source));
+  constexpr std::size_t kQueueCapacity = 512;  // measurements per mode waiting to be processed
+  std::vector<std::unique_ptr<MeasurementQueue>> queues;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    queues.push_back(std::make_unique<MeasurementQueue>(kQueueCapacity));
   }
-  if (const RadarBagReport* rep = source.radar_bag_report()) {
-    std::printf("radar bag       %zu clouds, %zu triggers, %zu without a stamp, %zu malformed\n",
-                rep->clouds, rep->triggers, rep->skipped_no_stamp, rep->skipped_malformed);
+  std::vector<std::string> errors(runs.size());
+  std::vector<std::thread> workers;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    workers.emplace_back([&, i] {
+      try {
+        std::shared_ptr<const Measurement> m;
+        while (queues[i]->pop(m)) runs[i]->add(*m);
+        runs[i]->finish();
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+        queues[i]->abandon();
+      }
+    });
+  }
+  ProgressBar progress(!o.quiet);
+  Measurement m;
+  double data_t = 0.0;
+  try {
+    while (source.next(m)) {
+      data_t = stamp_of(m);
+      if (data_t > o.max_time_s) break;
+      auto shared = std::make_shared<const Measurement>(std::move(m));
+      for (auto& q : queues) q->push(shared);
+      progress.update_stream(source.progress(data_t), data_t);
+    }
+  } catch (...) {
+    for (auto& q : queues) q->close();
+    for (std::thread& w : workers) w.join();
+    throw;
+  }
+  for (auto& q : queues) q->close();
+  for (std::thread& w : workers) w.join();
+  progress.update_stream(1.0, data_t, true);
+  progress.done();
+
+  std::vector<ModeTableRow> rows;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const fs::path dir = fs::path(o.out) / modes[i];
+    std::printf("\n== %s ==\n", modes[i].c_str());
+    ModeTableRow row{modes[i], {}, errors[i]};
+    if (errors[i].empty()) {
+      create_folder(dir);
+      runs[i]->write_outputs(dir);
+      runs[i]->print(dir);
+      row.scores = runs[i]->recorder().scores();
+    } else {
+      std::printf("error           %s\n", errors[i].c_str());
+    }
+    rows.push_back(row);
+  }
+  const std::string table = mode_table_markdown(rows, source.description);
+  std::ofstream((fs::path(o.out) / "modes.md").string()) << table;
+  std::ofstream((fs::path(o.out) / "modes.csv").string()) << mode_table_csv(rows);
+  std::printf("\n%s\ntable           %s/{modes.md, modes.csv}\n", table.c_str(), o.out.c_str());
+  std::size_t n_errors = 0;
+  for (const std::string& e : errors) n_errors += e.empty() ? 0 : 1;
+  if (n_errors > 0) {
+    throw CommandError(std::to_string(n_errors) + " of " + std::to_string(modes.size()) +
+                       " modes did not run to the end (see the table)");
   }
 }
 
@@ -246,41 +178,18 @@ void run(const RunOptions& o) {
   if (o.scenario.empty() == o.bag.empty()) {
     throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
   }
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) {
-    throw CommandError("cannot create --out folder " + o.out + ": " + ec.message(), 2);
+  const std::vector<std::string> modes = requested_modes(o);
+  create_folder(o.out);
+  SimulatedSensors sensors;
+  for (const std::string& mode : modes) {
+    sensors.wheel = sensors.wheel || uses_wheel(mode);
+    sensors.radar = sensors.radar || uses_radar(mode);
   }
-  RunSource source =
-      RunSource::open(o.scenario, o.bag, o.calib,
-                      SimulatedSensors{uses_wheel(o.mode), uses_radar(o.mode)}, o.radar_config);
-  const LioConfig config = odometry_config_for(source.calibration, o, source.radar_config);
-  const Calibration& cal = source.calibration;
-  const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
-  const RadarMounting radar_mount{cal.T_I_R.linear(), cal.T_I_R.translation()};
-  if (o.mode == "rio") {
-    RioOdometry odometry(config, radar_mount);
-    run_with(odometry, config, source, o);
-    print_radar(odometry.doppler(), odometry.radar_points(), source);
-  } else if (o.mode == "livr") {
-    LivrOdometry odometry(config, T_I_L, radar_mount);
-    run_with(odometry, config, source, o);
-    print_radar(odometry.doppler(), odometry.radar_points(), source);
-  } else if (uses_wheel(o.mode)) {
-    LiwOdometry odometry(config, T_I_L, WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});
-    run_with(odometry, config, source, o);
-    const WheelChannelStats& ws = odometry.wheel_stats();
-    if (ws.frames_with_twist == 0) {
-      std::fprintf(stderr, "warning: --mode %s read no wheel twist (topic %s): ran as LIO\n",
-                   o.mode.c_str(), BagTopics{}.wheel.c_str());
-    }
-    std::printf(
-        "wheel           %zu frames with a twist (%zu interpolated, %zu at own stamp), "
-        "%zu gated, %zu stale, %zu non-finite\n",
-        ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale, ws.non_finite);
+  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config);
+  if (modes.size() == 1) {
+    run_one(modes.front(), o, source);
   } else {
-    LioOdometry odometry(config, T_I_L);
-    run_with(odometry, config, source, o);
+    run_many(modes, o, source);
   }
 }
 
@@ -293,9 +202,17 @@ void add_run(CLI::App& sub) {
                  "bag written by `fire_livwo sim` (ground truth read from its folder)");
   sub.add_option("--calib", o->calib,
                  "calibration YAML (default: calibration.yaml beside the bag)");
-  sub.add_option("--mode", o->mode,
-                 "fusion mode: lio, livw (LiDAR + wheel), livr (LiDAR + radar), rio (radar + IMU), "
-                 "full (wheel on while D_G = 1)");
+  auto* mode =
+      sub.add_option("--mode", o->mode,
+                     "fusion mode: lio, livw (LiDAR + wheel), livr (LiDAR + radar), rio (radar + "
+                     "IMU), full (wheel on while D_G = 1)");
+  auto* modes = sub.add_option("--modes", o->modes,
+                               "several modes, comma-separated, on one stream (simulated or read "
+                               "once): DIR/<mode>/ each and the table DIR/modes.md, modes.csv");
+  auto* all = sub.add_flag("--all-modes", o->all_modes,
+                           "every available mode (full, lio, livw, livr, rio), as --modes");
+  mode->excludes(modes)->excludes(all);
+  modes->excludes(all);
   sub.add_option("--radar-config", o->radar_config,
                  "with --mode rio: read --bag as a driver's radar + IMU bag with this front-end "
                  "file (topics, fields, filter, extrinsic, IMU noise; docs/radar.md)");

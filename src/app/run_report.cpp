@@ -359,6 +359,25 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
   if (!js) throw CommandError("writing " + path + " failed");
 }
 
+RunScores RunRecorder::scores() const {
+  RunScores s;
+  s.failed = failed_;
+  s.failure_reason = failure_reason_;
+  s.failure_t_s = failure_t_;
+  s.failure_s_m = truth_.s_at(failure_t_);
+  s.ground_truth = truth_.available();
+  s.metrics = metrics_;
+  s.within_3sigma_pct = percent(within_3sigma_, scored_frames_);
+  s.nees_mean = nees_mean_;
+  s.vel_err_mean_mps = vel_err_mean_;
+  s.frame_ms_median = percentile(frame_ms_, 0.5);
+  s.frame_ms_p99 = percentile(frame_ms_, 0.99);
+  const double data_span_s = std::isfinite(first_t_) ? last_t_ - first_t_ : 0.0;
+  s.realtime_factor = lio_ms_total_ > 0.0 ? data_span_s / (1e-3 * lio_ms_total_) : 0.0;
+  s.frames = frames_;
+  return s;
+}
+
 void RunRecorder::print(const std::string& mode, const std::string& source, const std::string& out,
                         bool simulated, double wall_s) const {
   const double data_span_s = std::isfinite(first_t_) ? last_t_ - first_t_ : 0.0;

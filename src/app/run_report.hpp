@@ -13,6 +13,7 @@
 /// failure only: what came after is dead reckoning, not the system's result.
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,23 @@ struct FrameRow {
   LioStageTimes timing;
 };
 
+/// The headline figures of a run (for the comparison table of `run --modes`).
+struct RunScores {
+  bool failed = false;
+  std::string failure_reason;                                     ///< "" when completed
+  double failure_t_s = std::numeric_limits<double>::quiet_NaN();  ///< failure time
+  double failure_s_m = std::numeric_limits<double>::quiet_NaN();  ///< path position there
+  bool ground_truth = false;                                      ///< error figures exist
+  OdometryMetrics metrics;                                        ///< up to the failure
+  double within_3sigma_pct = std::numeric_limits<double>::quiet_NaN();
+  double nees_mean = std::numeric_limits<double>::quiet_NaN();  ///< position NEES (3 DoF)
+  double vel_err_mean_mps = std::numeric_limits<double>::quiet_NaN();
+  double frame_ms_median = std::numeric_limits<double>::quiet_NaN();
+  double frame_ms_p99 = std::numeric_limits<double>::quiet_NaN();
+  double realtime_factor = 0.0;  ///< odometry CPU only
+  std::size_t frames = 0;
+};
+
 /// Collects the frames of one run and writes its outputs.
 class RunRecorder {
  public:
@@ -95,6 +113,8 @@ class RunRecorder {
 
   /// Scores the estimate up to the failure (or the end) against the ground truth.
   void evaluate();
+  /// The headline figures (after evaluate()).
+  RunScores scores() const;
 
   /// frames.csv.
   void write_frames_csv(const std::string& path) const;

@@ -20,7 +20,8 @@ fire_livwo_add_test(test_wheel_channel SOURCES test_wheel_channel.cpp LIBS fire_
 fire_livwo_add_test(test_doppler_channel SOURCES test_doppler_channel.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_tracking_monitor SOURCES test_tracking_monitor.cpp LIBS fire_livwo::fusion)
 
-# The `fire_livwo run` command end to end on the clip, and a mode that does not exist.
+# The `fire_livwo run` command end to end on the clip (one mode, and several fanned out from one
+# stream), and a mode that does not exist.
 if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
   add_test(NAME fire_livwo_run_lio_clip
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
@@ -32,6 +33,16 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
                    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/wheel_corridor.yaml
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_livw_clip
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_summary.cmake)
+  add_test(NAME fire_livwo_run_modes_clip
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                   -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_modes_clip
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_modes.cmake)
+  add_test(NAME fire_livwo_run_modes_unknown
+           COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
+                   --modes lio,livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_modes_unknown --quiet)
+  set_tests_properties(fire_livwo_run_modes_unknown PROPERTIES
+    PASS_REGULAR_EXPRESSION "--modes: unknown mode 'livrw' \\(available: full, lio, livw, livr, rio\\)")
   add_test(NAME fire_livwo_run_unknown_mode
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
                    --mode livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)

@@ -1,0 +1,206 @@
+// One mode's pipeline in `fire_livwo run` (see mode_run.hpp).
+#include "mode_run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <utility>
+
+#include <fire_livwo/fusion/frame_assembler.hpp>
+#include <fire_livwo/fusion/lio_odometry.hpp>
+#include <fire_livwo/fusion/liw_odometry.hpp>
+#include <fire_livwo/fusion/radar_odometry.hpp>
+#include <fire_livwo/io/bag_io.hpp>
+#include <fire_livwo/io/tum_io.hpp>
+#include <fire_livwo/map/pcd_io.hpp>
+
+#include "command_registry.hpp"
+
+namespace fire_livwo::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+void print_radar(const DopplerChannel<NavState>& doppler, const RadarPointChannel<NavState>& points,
+                 const RunSource& source) {
+  const RadarFrontEndStats& fe = doppler.front_end().stats();
+  const DopplerChannelStats& ds = doppler.stats();
+  const RadarPointChannelStats& ps = points.stats();
+  std::printf(
+      "radar           %zu scans (%zu moving, %zu zero velocity, %zu without ego velocity), "
+      "%zu non-static points dropped\n",
+      fe.scans, fe.moving, fe.zero_velocity, fe.rejected, fe.outliers);
+  std::printf(
+      "doppler         %zu scans used (%zu as zero velocity), %zu gated, %zu rows; %zu points "
+      "gated\n",
+      ds.scans_used, ds.zero_velocity_used, ds.scans_gated, ds.points_used, ds.points_gated);
+  std::printf(
+      "radar geometry  %zu frames constrained, %zu too few matches, %zu points in the map\n",
+      ps.frames_used, ps.frames_too_few, ps.points_inserted);
+  if (source.radar_clouds_rejected() > 0) {
+    std::printf("radar input     %zu clouds rejected; first: %s\n", source.radar_clouds_rejected(),
+                source.radar_problem().c_str());
+  }
+  if (const RadarBagReport* rep = source.radar_bag_report()) {
+    std::printf("radar bag       %zu clouds, %zu triggers, %zu without a stamp, %zu malformed\n",
+                rep->clouds, rep->triggers, rep->skipped_no_stamp, rep->skipped_malformed);
+  }
+}
+
+void print_wheel(const WheelChannelStats& ws, const std::string& mode) {
+  if (ws.frames_with_twist == 0) {
+    std::fprintf(stderr, "warning: --mode %s read no wheel twist (topic %s): ran as LIO\n",
+                 mode.c_str(), BagTopics{}.wheel.c_str());
+  }
+  std::printf(
+      "wheel           %zu frames with a twist (%zu interpolated, %zu at own stamp), "
+      "%zu gated, %zu stale, %zu non-finite\n",
+      ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale, ws.non_finite);
+}
+
+/// The part of a pipeline that depends on the odometry's type.
+class Pipeline {
+ public:
+  virtual ~Pipeline() = default;
+  virtual void process(const LioFrame& frame, RunRecorder& recorder) = 0;
+  virtual bool initialised() const = 0;
+  virtual const VoxelMap& map() const = 0;
+  virtual void print_channels(const std::string& mode, const RunSource& source) const = 0;
+};
+
+template <class Odo>
+class PipelineOf : public Pipeline {
+ public:
+  template <class... Args>
+  explicit PipelineOf(Args&&... args) : odometry_(std::forward<Args>(args)...) {}
+  void process(const LioFrame& frame, RunRecorder& recorder) override {
+    recorder.record(odometry_.process(frame));
+  }
+  bool initialised() const override { return odometry_.initialised(); }
+  const VoxelMap& map() const override { return odometry_.map(); }
+  void print_channels(const std::string& mode, const RunSource& source) const override {
+    if constexpr (std::is_same_v<Odo, RioOdometry> || std::is_same_v<Odo, LivrOdometry>) {
+      print_radar(odometry_.doppler(), odometry_.radar_points(), source);
+    } else if constexpr (std::is_same_v<Odo, LiwOdometry>) {
+      print_wheel(odometry_.wheel_stats(), mode);
+    } else {
+      (void)mode, (void)source;
+    }
+  }
+  Odo& odometry() { return odometry_; }
+
+ private:
+  Odo odometry_;
+};
+
+template <class Odo, class... Args>
+std::unique_ptr<Pipeline> make_pipeline(const GroundTruth& gt, Args&&... args) {
+  auto p = std::make_unique<PipelineOf<Odo>>(std::forward<Args>(args)...);
+  if (gt.available()) {
+    p->odometry().set_initial_pose(
+        Pose{gt.poses.front().q_G_I.toRotationMatrix(), gt.poses.front().p_G_I});
+  }
+  return p;
+}
+
+}  // namespace
+
+struct ModeRun::Impl {
+  Impl(const std::string& m, const RunOptions& o, const RunSource& s)
+      : mode(m),
+        options(o),
+        source(s),
+        config(odometry_config_for(s.calibration, o, m, s.radar_config)),
+        // The radar–inertial odometry's frames are the radar scans.
+        assembler(1.0, m == "rio" ? FrameClock::kRadar : FrameClock::kLidar),
+        recorder(s.truth, o.failure),
+        t_start(std::chrono::steady_clock::now()) {
+    const Calibration& cal = s.calibration;
+    const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
+    const RadarMounting radar_mount{cal.T_I_R.linear(), cal.T_I_R.translation()};
+    if (m == "rio") {
+      pipeline = make_pipeline<RioOdometry>(s.truth, config, radar_mount);
+    } else if (m == "livr") {
+      pipeline = make_pipeline<LivrOdometry>(s.truth, config, T_I_L, radar_mount);
+    } else if (uses_wheel(m)) {
+      pipeline = make_pipeline<LiwOdometry>(s.truth, config, T_I_L,
+                                            WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});
+    } else {
+      pipeline = make_pipeline<LioOdometry>(s.truth, config, T_I_L);
+    }
+  }
+
+  std::string mode;
+  RunOptions options;
+  const RunSource& source;
+  LioConfig config;
+  FrameAssembler assembler;
+  RunRecorder recorder;
+  std::unique_ptr<Pipeline> pipeline;
+  LioFrame frame;
+  std::chrono::steady_clock::time_point t_start;
+  double wall_s = 0.0;
+};
+
+ModeRun::ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source)
+    : impl_(std::make_unique<Impl>(mode, options, source)) {}
+
+ModeRun::~ModeRun() = default;
+
+const std::string& ModeRun::mode() const { return impl_->mode; }
+
+const RunRecorder& ModeRun::recorder() const { return impl_->recorder; }
+
+void ModeRun::add(Measurement m) {
+  Impl& r = *impl_;
+  r.assembler.add(std::move(m));
+  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder);
+}
+
+void ModeRun::finish() {
+  Impl& r = *impl_;
+  r.assembler.finish();
+  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t_start).count();
+
+  const FrameAssemblerStats& as = r.assembler.stats();
+  const RunSource& source = r.source;
+  if (as.imu_samples == 0) {
+    throw CommandError(source.description + ": no IMU samples (topic " + BagTopics{}.imu +
+                       "): the odometry needs the IMU");
+  }
+  if (as.scans == 0) {
+    const bool radar_clock = r.assembler.clock() == FrameClock::kRadar;
+    const std::string topic = !radar_clock          ? BagTopics{}.lidar
+                              : source.radar_config ? source.radar_config->bag.radar_topic
+                                                    : BagTopics{}.radar;
+    std::string why = source.description + (radar_clock ? ": no radar scans" : ": no LiDAR scans") +
+                      " (topic " + topic + ")";
+    if (!source.radar_problem().empty()) why += "; first rejected cloud: " + source.radar_problem();
+    throw CommandError(why);
+  }
+  if (!r.pipeline->initialised()) {
+    throw CommandError(source.description +
+                       ": the IMU never stood still long enough to initialise (" +
+                       std::to_string(r.config.initializer.window_samples) + " samples)");
+  }
+  r.recorder.evaluate();
+}
+
+void ModeRun::write_outputs(const fs::path& dir) const {
+  const Impl& r = *impl_;
+  write_tum((dir / "trajectory.tum").string(), r.recorder.estimate());
+  if (r.source.simulated()) write_tum((dir / "ground_truth.tum").string(), r.source.truth.poses);
+  save_map_pcd((dir / "map.pcd").string(), r.pipeline->map());
+  r.recorder.write_frames_csv((dir / "frames.csv").string());
+  const VoxelMapStats ms = r.pipeline->map().stats();
+  r.recorder.write_summary_json((dir / "summary.json").string(), r.mode, r.source.description,
+                                r.wall_s, ms.root_voxels, ms.planes, ms.points);
+}
+
+void ModeRun::print(const fs::path& dir) const {
+  const Impl& r = *impl_;
+  r.recorder.print(r.mode, r.source.description, dir.string(), r.source.simulated(), r.wall_s);
+  r.pipeline->print_channels(r.mode, r.source);
+}
+
+}  // namespace fire_livwo::app

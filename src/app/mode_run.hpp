@@ -1,0 +1,47 @@
+#pragma once
+/// @file One mode's pipeline in `fire_livwo run`: the odometry of that mode, its frame assembler
+/// and its recorder. It is fed measurements in time order (from the source directly, or from the
+/// fan-out of `--modes`), then finished, written and printed.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <fire_livwo/sensors/measurement.hpp>
+
+#include "run_options.hpp"
+#include "run_report.hpp"
+#include "run_source.hpp"
+
+namespace fire_livwo::app {
+
+/// The pipeline of one mode (odometry, assembler, recorder).
+class ModeRun {
+ public:
+  /// Builds the mode's odometry from the source's calibration and the options; throws
+  /// CommandError naming the option on a bad configuration.
+  ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source);
+  ~ModeRun();
+  ModeRun(const ModeRun&) = delete;
+  ModeRun& operator=(const ModeRun&) = delete;
+
+  /// The mode's name.
+  const std::string& mode() const;
+  /// One measurement, in time order; processes every frame it completes.
+  void add(Measurement m);
+  /// Flushes the assembler, then checks that the run saw IMU and scans and initialised (throws
+  /// CommandError naming the topic otherwise) and scores the run.
+  void finish();
+  /// trajectory.tum, map.pcd, frames.csv, summary.json (and ground_truth.tum when simulated).
+  void write_outputs(const std::filesystem::path& dir) const;
+  /// The figures and the channels' counts on stdout.
+  void print(const std::filesystem::path& dir) const;
+  /// The recorder (frames so far; scores after finish()).
+  const RunRecorder& recorder() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fire_livwo::app

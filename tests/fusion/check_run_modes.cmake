@@ -1,0 +1,51 @@
+# Runs `fire_livwo run --modes lio,livw,rio` on a clip (one stream fanned out to three modes) and
+# `--mode lio` alone, and checks: the run succeeds; each mode wrote its folder with the outputs and
+# a summary naming it; modes.md and modes.csv list the three modes in order; and the fanned-out
+# lio run is bit-identical to the single one (the fan-out changes nothing a mode sees).
+#   cmake -DCLI=... -DSCENARIO=... -DOUT=... -P check_run_modes.cmake
+set(modes lio livw rio)
+execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --modes lio,livw,rio --out "${OUT}/fan"
+                        --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fire_livwo run --modes failed (${rc}): ${err}\n${out}")
+endif()
+foreach(m IN LISTS modes)
+  foreach(f trajectory.tum map.pcd summary.json frames.csv)
+    if(NOT EXISTS "${OUT}/fan/${m}/${f}")
+      message(FATAL_ERROR "missing output ${OUT}/fan/${m}/${f}")
+    endif()
+  endforeach()
+  file(READ "${OUT}/fan/${m}/summary.json" json)
+  string(JSON mode GET "${json}" mode)
+  if(NOT mode STREQUAL m)
+    message(FATAL_ERROR "${OUT}/fan/${m}/summary.json says mode ${mode}")
+  endif()
+endforeach()
+file(STRINGS "${OUT}/fan/modes.csv" lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 4)
+  message(FATAL_ERROR "modes.csv: expected a header and 3 rows, got ${n} lines")
+endif()
+set(i 1)
+foreach(m IN LISTS modes)
+  list(GET lines ${i} row)
+  if(NOT row MATCHES "^${m},completed,")
+    message(FATAL_ERROR "modes.csv row ${i}: '${row}' (expected mode ${m}, completed)")
+  endif()
+  math(EXPR i "${i} + 1")
+endforeach()
+file(READ "${OUT}/fan/modes.md" md)
+if(NOT md MATCHES "\\| livw \\| completed \\|")
+  message(FATAL_ERROR "modes.md has no completed livw row:\n${md}")
+endif()
+execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --mode lio --out "${OUT}/single" --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fire_livwo run --mode lio failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${OUT}/fan/lio/trajectory.tum"
+                        "${OUT}/single/trajectory.tum" RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "the fanned-out lio trajectory differs from the single-mode run")
+endif()
