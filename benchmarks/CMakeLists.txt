@@ -12,7 +12,7 @@ endfunction()
 fire_livwo_add_benchmark(bench_ieskf SOURCES bench_ieskf.cpp LIBS fire_livwo::core fire_livwo::factors)
 
 # Benchmarks of the other modules: benchmarks/<module>.cmake, included when present.
-foreach(module IN ITEMS radar map detect registration sim io eval fusion)
+foreach(module IN ITEMS radar map vision detect registration sim io eval fusion)
   if(NOT module IN_LIST FIRE_LIVWO_DISABLE_MODULES)
     include("${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake" OPTIONAL)
   endif()

@@ -4,7 +4,6 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <cstring>
 #include <string>
 #include <utility>
 
@@ -44,64 +43,78 @@ std::string check_size(int w, int h, const PyramidOptions& o) {
   return {};
 }
 
-GreyImage to_grey(const cv::Mat& m) {
-  GreyImage g(m.cols, m.rows);
-  for (int r = 0; r < m.rows; ++r) {
-    std::memcpy(&g.at(r, 0), m.ptr<float>(r), static_cast<std::size_t>(m.cols) * sizeof(float));
-  }
-  return g;
+// A cv::Mat header over a GreyImage's pixels, sized w×h (the buffer is resized, reused when big
+// enough): OpenCV writes straight into the pyramid, no copy and no allocation per frame.
+cv::Mat header(GreyImage& g, int w, int h) {
+  g.width = w;
+  g.height = h;
+  g.pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  return cv::Mat(h, w, CV_32FC1, g.pixels.data());
 }
 
-PyramidResult build_levels(cv::Mat level0, const PyramidOptions& o, double t, double exposure) {
-  PyramidResult out;
-  out.pyramid.t = t;
-  out.pyramid.exposure_s = exposure;
-  out.pyramid.levels.reserve(static_cast<std::size_t>(o.levels));
-  cv::Mat current = std::move(level0);
-  for (int l = 0; l < o.levels; ++l) {
-    if (l > 0) {
-      cv::Mat next;
-      cv::pyrDown(current, next);  // ⌈n/2⌉ per axis, even pixels of the blurred level
-      current = next;
-    }
-    out.pyramid.levels.push_back(to_grey(current));
+// Levels 1.. of a pyramid whose level 0 is filled.
+void fill_levels(ImagePyramid& p, int levels) {
+  for (int l = 1; l < levels; ++l) {
+    GreyImage& src = p.levels[static_cast<std::size_t>(l - 1)];
+    const cv::Mat s(src.height, src.width, CV_32FC1, src.pixels.data());
+    cv::Mat d =
+        header(p.levels[static_cast<std::size_t>(l)], (src.width + 1) / 2, (src.height + 1) / 2);
+    cv::pyrDown(s, d, d.size());  // even pixels of the blurred level
   }
-  out.ok = true;
-  return out;
+}
+
+// Checks an Image; empty string when it can be converted.
+std::string check_image(const Image& image, const PyramidOptions& options) {
+  if (image.width <= 0 || image.height <= 0) {
+    return "image has no pixels (" + size_text(image.width, image.height) + ")";
+  }
+  if (image.format != PixelFormat::kMono8 && image.format != PixelFormat::kRgb8 &&
+      image.format != PixelFormat::kBgr8) {
+    return "unknown pixel format " + std::to_string(static_cast<int>(image.format));
+  }
+  if (!image.valid()) {
+    return "image buffer holds " + std::to_string(image.data.size()) + " bytes, " +
+           size_text(image.width, image.height) + " at " +
+           std::to_string(bytes_per_pixel(image.format)) + " byte(s) per pixel needs " +
+           std::to_string(image.step() * static_cast<std::size_t>(image.height));
+  }
+  return check_size(image.width, image.height, options);
 }
 
 }  // namespace
 
-PyramidResult build_image_pyramid(const Image& image, const PyramidOptions& options) {
-  if (image.width <= 0 || image.height <= 0) {
-    return fail("image has no pixels (" + size_text(image.width, image.height) + ")");
+bool rebuild_image_pyramid(const Image& image, const PyramidOptions& options, ImagePyramid& pyramid,
+                           std::string* reason) {
+  if (std::string e = check_image(image, options); !e.empty()) {
+    if (reason != nullptr) *reason = std::move(e);
+    return false;
   }
-  if (image.format != PixelFormat::kMono8 && image.format != PixelFormat::kRgb8 &&
-      image.format != PixelFormat::kBgr8) {
-    return fail("unknown pixel format " + std::to_string(static_cast<int>(image.format)));
-  }
-  if (!image.valid()) {
-    return fail("image buffer holds " + std::to_string(image.data.size()) + " bytes, " +
-                size_text(image.width, image.height) + " at " +
-                std::to_string(bytes_per_pixel(image.format)) + " byte(s) per pixel needs " +
-                std::to_string(image.step() * static_cast<std::size_t>(image.height)));
-  }
-  if (std::string e = check_size(image.width, image.height, options); !e.empty()) {
-    return fail(std::move(e));
-  }
+  pyramid.levels.resize(static_cast<std::size_t>(options.levels));
+  pyramid.t = image.t;
+  pyramid.exposure_s = image.exposure_s;
+  cv::Mat level0 = header(pyramid.levels[0], image.width, image.height);
   const int type = image.format == PixelFormat::kMono8 ? CV_8UC1 : CV_8UC3;
-  // cv::Mat does not write through a const buffer here: it is only read (convertTo).
+  // Read only (convertTo): cv::Mat has no const-data constructor.
   const cv::Mat raw(image.height, image.width, type, const_cast<std::uint8_t*>(image.data.data()),
                     image.step());
-  cv::Mat f;
-  raw.convertTo(f, type == CV_8UC1 ? CV_32FC1 : CV_32FC3);
-  if (image.format != PixelFormat::kMono8) {
-    cv::Mat grey;
-    cv::cvtColor(f, grey,
+  if (image.format == PixelFormat::kMono8) {
+    raw.convertTo(level0, CV_32FC1);
+  } else {
+    cv::Mat colour;
+    raw.convertTo(colour, CV_32FC3);
+    cv::cvtColor(colour, level0,
                  image.format == PixelFormat::kRgb8 ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-    f = grey;
   }
-  return build_levels(f, options, image.t, image.exposure_s);
+  fill_levels(pyramid, options.levels);
+  if (reason != nullptr) reason->clear();
+  return true;
+}
+
+PyramidResult build_image_pyramid(const Image& image, const PyramidOptions& options) {
+  PyramidResult r;
+  r.ok = rebuild_image_pyramid(image, options, r.pyramid, &r.reason);
+  if (!r.ok) r.pyramid = ImagePyramid{};
+  return r;
 }
 
 PyramidResult build_image_pyramid(GreyImage level0, const PyramidOptions& options) {
@@ -118,8 +131,12 @@ PyramidResult build_image_pyramid(GreyImage level0, const PyramidOptions& option
   if (std::string e = check_size(level0.width, level0.height, options); !e.empty()) {
     return fail(std::move(e));
   }
-  const cv::Mat f(level0.height, level0.width, CV_32FC1, level0.pixels.data());
-  return build_levels(f.clone(), options, 0.0, 0.0);
+  PyramidResult r;
+  r.pyramid.levels.resize(static_cast<std::size_t>(options.levels));
+  r.pyramid.levels[0] = std::move(level0);
+  fill_levels(r.pyramid, options.levels);
+  r.ok = true;
+  return r;
 }
 
 }  // namespace fire_livwo

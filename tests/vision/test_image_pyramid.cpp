@@ -164,3 +164,27 @@ TEST(BilinearSample, ExactOnABilinearSurfaceAndEqualToJets) {
   EXPECT_NEAR(fl::sample_bilinear(g.view(), 0.0, 0.0, nullptr), f(0, 0), 1e-9);
   EXPECT_TRUE(std::isfinite(fl::sample_bilinear(g.view(), -1e6, 1e6, nullptr)));
 }
+
+TEST(ImagePyramid, RebuildReusesBuffersAndEqualsBuild) {
+  // Frame after frame into the same pyramid: same pixels as a fresh build, no reallocation once
+  // the size is stable, and a bad frame in between only returns its reason.
+  fl::ImagePyramid p;
+  std::string reason;
+  for (unsigned seed = 10; seed < 13; ++seed) {
+    const fl::Image img = noise_image(96, 64, fl::PixelFormat::kBgr8, seed);
+    ASSERT_TRUE(fl::rebuild_image_pyramid(img, {3, 96, 64}, p, &reason)) << reason;
+    const float* level2 = p.levels[2].pixels.data();
+    ASSERT_TRUE(fl::rebuild_image_pyramid(img, {3, 96, 64}, p, &reason)) << reason;
+    EXPECT_EQ(p.levels[2].pixels.data(), level2);
+    const fl::PyramidResult fresh = fl::build_image_pyramid(img, {3, 96, 64});
+    ASSERT_TRUE(fresh.ok);
+    for (int l = 0; l < 3; ++l) {
+      EXPECT_EQ(p.levels[static_cast<std::size_t>(l)].pixels,
+                fresh.pyramid.levels[static_cast<std::size_t>(l)].pixels);
+    }
+    fl::Image bad = img;
+    bad.width = 95;
+    EXPECT_FALSE(fl::rebuild_image_pyramid(bad, {3, 96, 64}, p, &reason));
+    EXPECT_NE(reason.find("buffer"), std::string::npos) << reason;
+  }
+}

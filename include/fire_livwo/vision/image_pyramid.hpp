@@ -122,6 +122,12 @@ PyramidResult build_image_pyramid(const Image& image, const PyramidOptions& opti
 /// Pyramid over a float grey level 0 (rendered or already converted images), same checks.
 PyramidResult build_image_pyramid(GreyImage level0, const PyramidOptions& options = {});
 
+/// build_image_pyramid() into an existing pyramid, reusing its buffers (no allocation per frame
+/// once the size is stable: on a 2-core VM fresh 1.3 MB buffers cost more in page faults than
+/// the filtering). Returns false with `reason` on bad input; the pyramid is then unspecified.
+bool rebuild_image_pyramid(const Image& image, const PyramidOptions& options, ImagePyramid& pyramid,
+                           std::string* reason = nullptr);
+
 /// Bilinear sample of `img` at (u, v) on any scalar (see the file comment); img.samplable().
 template <typename T>
 T sample_bilinear(const GreyImageView& img, const T& u, const T& v) {

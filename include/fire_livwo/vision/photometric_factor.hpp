@@ -36,7 +36,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -130,14 +132,29 @@ class PhotometricPatchFactor {
       M.leftCols<3>() = JR * so3::hat(p_I);
       M.rightCols<3>() = -JR * R.transpose();
     }
-    Eigen::Vector2d g;
-    for (int k = 0; k < kPatchArea; ++k) {
-      const Vec2d s = c + patch_offset(k);
-      const double I = sample_bilinear(image_, s.x(), s.y(), J != nullptr ? &g : nullptr);
-      r(k) = a * I - b * m_.reference(k);
-      if (J != nullptr) {
-        J->template block<1, 6>(k, 0) = a * g.transpose() * M;
-        if constexpr (kEstimateExposure) (*J)(k, 6) = inv_sigma * I;
+    // The 64 samples lie on a unit grid, so they share one pair of bilinear weights: read the
+    // 9×9 block of pixels under the patch once (sample_bilinear's formula, FAST-LIVO2's trick).
+    const Vec2d s0 = c - Vec2d::Constant(kPatchHalfExtent);
+    int x0 = static_cast<int>(std::floor(s0.x()));
+    int y0 = static_cast<int>(std::floor(s0.y()));
+    x0 = std::min(x0, image_.width - kPatchSize - 1);  // s0 + 7 = w − 1 exactly: last cell
+    y0 = std::min(y0, image_.height - kPatchSize - 1);
+    const double wx = s0.x() - x0, wy = s0.y() - y0;
+    for (int row = 0; row < kPatchSize; ++row) {
+      const float* p0 = image_.data + static_cast<std::ptrdiff_t>(y0 + row) * image_.stride + x0;
+      const float* p1 = p0 + image_.stride;
+      for (int col = 0; col < kPatchSize; ++col) {
+        const int k = row * kPatchSize + col;
+        const double top = p0[col] + wx * (p0[col + 1] - p0[col]);
+        const double bottom = p1[col] + wx * (p1[col + 1] - p1[col]);
+        const double I = top + wy * (bottom - top);
+        r(k) = a * I - b * m_.reference(k);
+        if (J != nullptr) {
+          const double gu = (1.0 - wy) * (p0[col + 1] - p0[col]) + wy * (p1[col + 1] - p1[col]);
+          const double gv = bottom - top;
+          J->template block<1, 6>(k, 0) = (a * gu) * M.row(0) + (a * gv) * M.row(1);
+          if constexpr (kEstimateExposure) (*J)(k, 6) = inv_sigma * I;
+        }
       }
     }
     return true;
