@@ -29,6 +29,7 @@ sections:
      roughness_m: 0.004, roof_bolt_spacing_m: 1.0}
 smoke:
   - {start_m: 6, peak_m: 25, end_m: 48, beta_per_m: 1.0, airlight: 0.75, lidar_beta_factor: 0.6}
+  - {start_m: 30, peak_m: 48, end_m: 100, beta_per_m: 0.08, airlight: 0.75, lidar_beta_factor: 0.6}
 slip:
   - {start_m: 150, end_m: 165, slip_ratio: 0.15, lateral_mps: 0.03}
 trajectory:

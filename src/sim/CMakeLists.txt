@@ -37,6 +37,12 @@ fire_livwo_add_module(sim
 target_link_libraries(fire_livwo_sim PRIVATE yaml-cpp embree opencv_core opencv_imgproc
                                              opencv_imgcodecs)
 target_include_directories(fire_livwo_sim PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The camera renders its tiles over TBB when it is there (serially otherwise; same output).
+if(FIRE_LIVWO_HAVE_TBB)
+  target_link_libraries(fire_livwo_sim PRIVATE TBB::tbb)
+  target_compile_definitions(fire_livwo_sim PRIVATE FIRE_LIVWO_SIM_HAVE_TBB)
+  set_property(GLOBAL APPEND PROPERTY FIRE_LIVWO_PACKAGES "TBB")
+endif()
 
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/config/scenarios"
         DESTINATION "${CMAKE_INSTALL_DATADIR}/fire_livwo")

@@ -278,12 +278,28 @@ void parse_camera(YamlMap s, Scenario& sc) {
   k.p1 = s.number_or("p1", 0.0, Range{-0.1, 0.1});
   k.p2 = s.number_or("p2", 0.0, Range{-0.1, 0.1});
   c.exposure_s = s.number_or("exposure_ms", 10.0, Range{0.0, 1000.0, true}) * 1e-3;
-  c.light_range_m = s.number_or("light_range_m", 6.0, Range{0.1, 1000.0});
-  c.gain = s.number_or("gain", 2.0, Range{0.0, 100.0, true});
+  c.auto_exposure = s.boolean_or("auto_exposure", true);
+  c.ae_target_dn = s.number_or("ae_target_dn", 100.0, Range{1.0, 254.0});
+  c.exposure_min_s = s.number_or("exposure_min_ms", 0.05, Range{0.0, 1000.0, true}) * 1e-3;
+  c.exposure_max_s = s.number_or("exposure_max_ms", 50.0, Range{0.0, 1000.0, true}) * 1e-3;
+  c.ae_rate = s.number_or("ae_rate", 0.5, Range{0.0, 1.0, true});
+  c.light_range_m = s.number_or("light_range_m", 2.0, Range{0.1, 1000.0});
+  c.gain = s.number_or("gain", 6.0, Range{0.0, 100.0, true});
   c.ambient = s.number_or("ambient", 0.03, Range{0.0, 1.0});
+  c.lamp_power = s.number_or("lamp_power", 1.0, Range{0.0, 1000.0});
+  c.lamp_spacing_m = s.number_or("lamp_spacing_m", 0.4, Range{0.0, 10.0});
+  c.lamp_half_angle_rad = s.number_or("lamp_half_angle_deg", 30.0, Range{1.0, 89.0}) * kDeg;
+  c.smoke_phase_g = s.number_or("smoke_phase_g", 0.7, Range{-0.95, 0.95});
+  c.forward_scatter_fraction = s.number_or("forward_scatter_fraction", 0.5, Range{0.0, 1.0});
+  c.forward_blur_rad = s.number_or("forward_blur_mrad", 20.0, Range{0.0, 1000.0}) * 1e-3;
+  c.glint_strength = s.number_or("glint_strength", 3.0, Range{0.0, 100.0});
   cal.noise.camera_intensity = s.number_or("noise_dn", 2.0, Range{0.0, 50.0});
   cal.T_I_C = extrinsic(s, "T_I_C", Eigen::Vector3d(0.1, 0.0, 0.02), Eigen::Vector3d::Zero(), true);
   s.finish();
+  if (c.exposure_max_s < c.exposure_min_s) {
+    s.fail(s.key_path("exposure_max_ms"), std::to_string(c.exposure_max_s * 1e3),
+           "must be at least camera.exposure_min_ms");
+  }
   cal.camera_rate_hz = c.rate_hz;
 }
 

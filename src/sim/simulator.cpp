@@ -110,9 +110,13 @@ bool Simulator::next(Measurement& m) {
       m = s.radar.scan(traj.at(best_t));
       break;
     case 3: {
-      CameraTruth truth;
-      m = s.camera.render(traj.at(best_t), &truth);
-      s.last_mean_t = truth.mean_transmittance;
+      m = s.camera.render(traj.at(best_t));
+      s.last_mean_t = s.camera.last_mean_transmittance();
+      // A LiDAR scan stamped with this frame was emitted just before it (ties: LiDAR first):
+      // its conditions row gets this frame's transmittance, not the previous frame's.
+      if (!s.conditions.empty() && std::abs(s.conditions.back().t - best_t) < 1e-9) {
+        s.conditions.back().camera_mean_transmittance = s.last_mean_t;
+      }
       break;
     }
     default:

@@ -54,6 +54,70 @@ double fbm(const Eigen::Vector3d& p, int octaves, std::uint64_t salt) {
   return sum / norm;
 }
 
+/// Value noise from a 64³ lattice table (float, periodic over 64 units): a cheap variant of
+/// value_noise() for the camera, which shades ~10⁶ hits per second.
+class FastNoise {
+ public:
+  explicit FastNoise(std::uint64_t salt) : table_(kN * kN * kN) {
+    for (int z = 0; z < kN; ++z)
+      for (int y = 0; y < kN; ++y)
+        for (int x = 0; x < kN; ++x)
+          table_[index(x, y, z)] = static_cast<float>(lattice(x, y, z, salt));
+  }
+  /// Smooth noise in [0, 1).
+  [[nodiscard]] float noise(float x, float y, float z) const {
+    const float fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
+    auto fade = [](float t) { return t * t * (3.0f - 2.0f * t); };
+    const float ux = fade(x - fx), uy = fade(y - fy), uz = fade(z - fz);
+    auto at = [&](int a, int b, int c) { return table_[index(ix + a, iy + b, iz + c)]; };
+    auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+    const float x00 = lerp(at(0, 0, 0), at(1, 0, 0), ux), x10 = lerp(at(0, 1, 0), at(1, 1, 0), ux);
+    const float x01 = lerp(at(0, 0, 1), at(1, 0, 1), ux), x11 = lerp(at(0, 1, 1), at(1, 1, 1), ux);
+    return lerp(lerp(x00, x10, uy), lerp(x01, x11, uy), uz);
+  }
+  /// Fractal sum in [0, 1); each octave rotated and shifted so that the table's period and axes
+  /// do not show.
+  [[nodiscard]] float fbm(const Eigen::Vector3d& p, double freq, int octaves) const {
+    float sum = 0.0f, amp = 0.5f, norm = 0.0f;
+    float x = static_cast<float>(p.x() * freq), y = static_cast<float>(p.y() * freq),
+          z = static_cast<float>(p.z() * freq);
+    for (int i = 0; i < octaves; ++i) {
+      sum += amp * noise(x + 17.3f * static_cast<float>(i), y, z);
+      norm += amp;
+      amp *= 0.5f;
+      // Next octave: ×2.03 and a rotation about (1, 1, 1)/√3 by ≈ 37°.
+      const float nx = 2.03f * (0.865f * x - 0.313f * y + 0.448f * z);
+      const float ny = 2.03f * (0.448f * x + 0.865f * y - 0.313f * z);
+      const float nz = 2.03f * (-0.313f * x + 0.448f * y + 0.865f * z);
+      x = nx, y = ny, z = nz;
+    }
+    return sum / norm;
+  }
+
+ private:
+  static constexpr int kN = 64;
+  static std::size_t index(int x, int y, int z) {
+    return static_cast<std::size_t>(((z & (kN - 1)) * kN + (y & (kN - 1))) * kN + (x & (kN - 1)));
+  }
+  std::vector<float> table_;
+};
+
+/// 64-bit hash of a surface cell (glint facets).
+inline std::uint64_t cell_hash(const Eigen::Vector3d& p, double cell, std::uint64_t salt) {
+  const auto ix = static_cast<std::int64_t>(std::floor(p.x() / cell));
+  const auto iy = static_cast<std::int64_t>(std::floor(p.y() / cell));
+  const auto iz = static_cast<std::int64_t>(std::floor(p.z() / cell));
+  std::uint64_t h = static_cast<std::uint64_t>(ix) * 0x9E3779B97F4A7C15ULL ^
+                    static_cast<std::uint64_t>(iy) * 0xC2B2AE3D27D4EB4FULL ^
+                    static_cast<std::uint64_t>(iz) * 0x165667B19E3779F9ULL ^ salt;
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDULL;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ULL;
+  return h ^ (h >> 33);
+}
+
 }  // namespace detail
 
 // ---------------------------------------------------------------------------------------------
@@ -309,11 +373,13 @@ struct World::Impl {
   TriangleMesh mesh;
   std::vector<ClutterItem> clutter;
   std::uint64_t seed = 0;
+  std::unique_ptr<detail::FastNoise> noise;  // visible texture (camera)
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
 
   void build() {
     if (mesh.triangles.empty()) throw std::invalid_argument("World: the mesh has no triangles");
+    noise = std::make_unique<detail::FastNoise>(seed * 31 + 101);
     device = rtcNewDevice("threads=1");
     if (!device) throw std::runtime_error("World: embree rtcNewDevice failed");
     scene = rtcNewScene(device);
@@ -481,6 +547,76 @@ double World::albedo(const RayHit& hit) const {
     }
   }
   return 0.4;
+}
+
+// Visible (≈ 550 nm) albedo, separate from the near-infrared albedo() of the LiDAR: coal is
+// a dark target in the visible (≈ 0.05–0.15) while its 905 nm reflectivity, on which the LiDAR's
+// calibration tables rest, is left as it was.
+double World::visible_albedo(const RayHit& hit) const {
+  const detail::FastNoise& n = *impl_->noise;
+  const Eigen::Vector3d& p = hit.point;
+  switch (hit.material) {
+    case Material::kFloor:  // coal fines and gravel
+      return 0.06 + 0.12 * n.fbm(p, 3.0, 3);
+    case Material::kPillar:
+      return 0.3 + 0.25 * n.fbm(p, 6.0, 3);
+    case Material::kPipe:
+      return 0.6 + 0.1 * n.fbm(p, 4.0, 2);
+    case Material::kCableTray:
+      return 0.5 + 0.15 * (std::fmod(std::abs(hit.s) * 4.0, 1.0) < 0.5 ? 1.0 : 0.0);
+    case Material::kRoofBolt:
+      return 0.7;
+    case Material::kEndWall:
+      return 0.4;
+    case Material::kWall:
+      break;
+  }
+  switch (hit.texture) {
+    case WallTexture::kRich: {
+      // Coal: dark, multi-scale contrast, brighter mineral seams (mean ≈ 0.11, 0.04–0.2).
+      const double seam =
+          0.5 + 0.5 * std::sin(p.z() * 5.0 + 2.0 * n.noise(static_cast<float>(p.x()),
+                                                           static_cast<float>(p.y()),
+                                                           static_cast<float>(p.z())));
+      return std::clamp(0.035 + 0.12 * n.fbm(p, 2.5, 4) + 0.06 * seam * seam, 0.02, 0.3);
+    }
+    case WallTexture::kWeak:  // rock-dusted walls
+      return 0.35 + 0.08 * n.fbm(p, 1.5, 3);
+    case WallTexture::kRepetitive: {
+      const double rib = std::cos(2.0 * M_PI * hit.s);
+      return 0.45 + 0.12 * rib * rib * rib * rib + 0.03 * n.fbm(p, 2.0, 2);
+    }
+  }
+  return 0.4;
+}
+
+double World::glint_facet(const RayHit& hit, Eigen::Vector3d* facet_normal) const {
+  // Coal breaks into bright cleat faces (vitrain); metal clutter has scratched, bent faces.
+  double cell = 0.0, prob = 0.0, tilt = 0.0, strength = 1.0;
+  switch (hit.material) {
+    case Material::kWall:
+      if (hit.texture != WallTexture::kRich) return 0.0;
+      cell = 0.015, prob = 0.15, tilt = 0.45, strength = 1.0;
+      break;
+    case Material::kPipe:
+    case Material::kCableTray:
+    case Material::kRoofBolt:
+      cell = 0.03, prob = 0.5, tilt = 0.2, strength = 0.5;
+      break;
+    default:
+      return 0.0;
+  }
+  const std::uint64_t h = detail::cell_hash(hit.point, cell, impl_->seed * 131 + 17);
+  if (static_cast<double>(h & 0xFFFFu) * (1.0 / 65536.0) >= prob) return 0.0;
+  const double a = (static_cast<double>((h >> 16) & 0xFFFFu) * (1.0 / 32768.0) - 1.0) * tilt;
+  const double b = (static_cast<double>((h >> 32) & 0xFFFFu) * (1.0 / 32768.0) - 1.0) * tilt;
+  const Eigen::Vector3d& nrm = hit.normal;
+  const Eigen::Vector3d t1 =
+      nrm.cross(std::abs(nrm.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX())
+          .normalized();
+  const Eigen::Vector3d t2 = nrm.cross(t1);
+  if (facet_normal) *facet_normal = (nrm + a * t1 + b * t2).normalized();
+  return strength;
 }
 
 const TriangleMesh& World::mesh() const { return impl_->mesh; }

@@ -10,6 +10,7 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::io)
   add_dependencies(test_sim_command fire_livwo_cli)
 endif()
 fire_livwo_add_test(test_sim_lidar_smoke SOURCES test_lidar_smoke.cpp LIBS fire_livwo::sim)
+fire_livwo_add_test(test_sim_camera SOURCES test_camera.cpp LIBS fire_livwo::sim)
 fire_livwo_add_test(test_sim_radar_model SOURCES test_radar_model.cpp LIBS fire_livwo::sim)
 if(TARGET fire_livwo::detect AND TARGET fire_livwo::map)
   fire_livwo_add_test(test_sim_mine_geometry SOURCES test_mine_geometry.cpp

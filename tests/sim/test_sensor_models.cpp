@@ -161,38 +161,7 @@ TEST(World, PacketRaysHitWhatSingleRaysHit) {
   EXPECT_NEAR(hits.back().range, sc.trajectory.sensor_height_m, 0.05);
 }
 
-TEST(Camera, TransmittanceAtKnownDepthIsExpMinusBetaD) {
-  Scenario sc = resolve_scenario("corridor");
-  sc.noiseless = true;
-  sc.camera.gain = 1.0;  // keep J·t + A·(1 − t) below saturation
-  const World world = plane_world(4.0);
-  const CentreLine line(sc);
-  const double beta = 0.35;
-  const SmokeField smoke = SmokeField::uniform(beta, 0.7);
-  const SmokeField clear;
-  CameraSimulator cam_smoke(sc, world, smoke, line), cam_clear(sc, world, clear, line);
-  CameraTruth truth, truth_clear;
-  const Image I = cam_smoke.render(still_at_origin(), &truth);
-  const Image J = cam_clear.render(still_at_origin(), &truth_clear);
-  ASSERT_TRUE(I.valid());
-  const auto& K = sc.calibration.camera;
-  const Eigen::Vector3d o = sc.calibration.T_I_C.translation();
-  // The principal ray is the optical axis = body x: depth to the plane is 4 − o_x.
-  const std::size_t centre = static_cast<std::size_t>(std::lround(K.cy)) * K.width +
-                             static_cast<std::size_t>(std::lround(K.cx));
-  EXPECT_NEAR(truth.depth[centre], 4.0 - o.x(), 1e-3);
-  EXPECT_NEAR(truth.transmittance[centre], std::exp(-beta * (4.0 - o.x())), 1e-5);
-  const double A = 0.7 * sc.camera.gain;
-  int checked = 0;
-  for (std::size_t i = 0; i < truth.depth.size(); i += 97) {
-    const double t = std::exp(-beta * truth.depth[i]);
-    EXPECT_NEAR(truth.transmittance[i], t, 1e-5);
-    // eq. (13): I = J·t + A·(1 − t), up to 8-bit rounding of both images.
-    EXPECT_NEAR(I.data[i], J.data[i] * t + 255.0 * A * (1.0 - t), 1.0 + t * 0.5);
-    ++checked;
-  }
-  EXPECT_GT(checked, 100);
-}
+// The camera's optics (transmittance truth, veil, blur, auto-exposure): test_camera.cpp.
 
 TEST(Smoke, OpticalDepthOfAZoneMatchesNumericIntegral) {
   const SmokeField f({SmokeZone{5.0, 25.0, 12.0, 0.9, 0.7, 0.6}});

@@ -110,13 +110,28 @@ struct RadarModel {
   double doppler_scale_error = 0.003;  ///< measured = (1 + error)·true Doppler [-]
 };
 
-/// Camera model parameters.
+/// Camera model parameters: the robot's lamps, smoke optics beyond eq. (13), auto-exposure.
 struct CameraModel {
-  double rate_hz = 10.0;       ///< frame rate [Hz]
-  double exposure_s = 0.01;    ///< exposure time [s]
-  double light_range_m = 6.0;  ///< distance at which the robot's lights fall to half [m]
-  double gain = 2.0;           ///< brightness gain at exposure 10 ms [-]
-  double ambient = 0.03;       ///< ambient light level [0..1]
+  double rate_hz = 10.0;  ///< frame rate [Hz]
+  /// Exposure time of the first frame; with auto_exposure off, of every frame [s].
+  double exposure_s = 0.01;
+  bool auto_exposure = true;     ///< adapt the exposure frame to frame to ae_target_dn
+  double ae_target_dn = 100.0;   ///< target mean grey level of the auto-exposure [DN]
+  double exposure_min_s = 5e-5;  ///< lower bound of the auto-exposure [s]
+  double exposure_max_s = 0.05;  ///< upper bound of the auto-exposure [s]
+  double ae_rate = 0.5;          ///< fraction of the log brightness error corrected per frame
+  double light_range_m = 2.0;    ///< distance at which the robot's lights fall to half [m]
+  double gain = 6.0;             ///< brightness gain at exposure 10 ms [-]
+  double ambient = 0.03;         ///< ambient light level [0..1]
+  double lamp_power = 1.0;       ///< lamp output relative to the default [-]
+  double lamp_spacing_m = 0.4;   ///< lateral distance between the two lamps (camera between) [m]
+  double lamp_half_angle_rad = 0.5236;  ///< half-power half-angle of each lamp's beam [rad]
+  double smoke_phase_g = 0.7;  ///< Henyey–Greenstein asymmetry of the smoke's phase function [-]
+  /// Share of the scattering that stays within the small-angle forward lobe (blurs, not lost) [-].
+  double forward_scatter_fraction = 0.5;
+  /// Angular 1σ of the forward-scatter blur per √(optical depth) [rad].
+  double forward_blur_rad = 0.02;
+  double glint_strength = 3.0;  ///< peak specular reflectance of coal and metal facets [-]
 };
 
 /// Wheel odometry model parameters (a skid-steer base, Husky-class).

@@ -80,8 +80,15 @@ class World {
   /// coherent rays, e.g. a camera's in small tiles): found[i] says whether hits[i] was filled.
   void intersect_many(const Eigen::Vector3d& origin, const Eigen::Vector3d* dirs, std::size_t n,
                       double max_range, RayHit* hits, std::uint8_t* found) const;
-  /// Diffuse albedo at a hit (procedural texture by material and texture class) [0..1].
+  /// Near-infrared (905 nm) diffuse reflectivity at a hit, as the LiDAR sees it (procedural
+  /// texture by material and texture class; the LiDAR calibration rests on it) [0..1].
   [[nodiscard]] double albedo(const RayHit& hit) const;
+  /// Visible-light diffuse albedo at a hit, as the camera sees it: coal is dark (≈ 0.05–0.15),
+  /// rock dust and shotcrete brighter; same texture classes as albedo(), cheaper noise [0..1].
+  [[nodiscard]] double visible_albedo(const RayHit& hit) const;
+  /// Specular facet at a hit (coal cleat faces, metal): its peak specular reflectance (0 where
+  /// the facet is matte) and its tilted normal, drawn per ~1.5–3 cm cell of the surface.
+  [[nodiscard]] double glint_facet(const RayHit& hit, Eigen::Vector3d* facet_normal) const;
   /// The mesh that was ray cast.
   [[nodiscard]] const TriangleMesh& mesh() const;
   /// Clutter objects placed by the builder (empty for a wrapped mesh).
