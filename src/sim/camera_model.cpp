@@ -124,7 +124,7 @@ struct CameraSimulator::Frame {
   Eigen::Vector3d origin, tangent, axis;  // camera centre, path tangent, lamp axis (in G)
   std::array<Eigen::Vector3d, 2> lamps;   // lamp positions in G
   double s0 = 0.0;
-  double beam_k = 0.0;       // pattern exp(−k·(1 − cos θ)): half power at the half-angle
+  double beam_k = 0.0;       // pattern 1/(1 + k·(1 − cos θ))²: half power at the half-angle
   double lamp_weight = 0.5;  // each lamp's share of lamp_power
   double dn_per_unit = 0.0;  // 255 × exposure gain
   bool smoky = false;        // any smoke within the camera's reach
@@ -146,9 +146,10 @@ struct CameraSimulator::Frame {
     u = v / d;
     const double c = u.dot(axis);
     if (c <= 0.0) return 0.0;
-    // Fall-off to half at light_range_m (near-field regularised inverse square).
-    return lamp_weight * std::exp(-beam_k * (1.0 - c)) /
-           (1.0 + (d / m.light_range_m) * (d / m.light_range_m));
+    // Beam pattern 1/(1 + k(1 − cos θ))², half power at the half-angle (no exp: it runs twice
+    // per pixel); fall-off to half at light_range_m (near-field regularised inverse square).
+    const double q = 1.0 + beam_k * (1.0 - c);
+    return lamp_weight / (q * q * (1.0 + (d / m.light_range_m) * (d / m.light_range_m)));
   }
 };
 
@@ -300,7 +301,7 @@ void CameraSimulator::shade_tile(Frame& f, std::size_t tile) const {
     }
     // t = exp(−∫β ds) along the ray: the t of eq. (13), kept as the ground truth.
     const double tau = f.smoky ? smoke_.optical_depth(f.s0, dir.dot(f.tangent), depth) : 0.0;
-    const double t = std::exp(-tau);
+    const double t = tau > 0.0 ? std::exp(-tau) : 1.0;
     // Lamp light crosses the smoke twice (t²), ambient light once (t). Of the light scattered
     // out, the share F stays in the small-angle forward lobe: it arrives blurred, not lost.
     double direct = J_lamp * t * t + J_amb * t, scattered = 0.0;
@@ -406,7 +407,7 @@ Image CameraSimulator::render(const TrajectoryState& x, CameraTruth* truth) {
   f.axis = f.R_G_C.col(2);
   const Eigen::Vector3d half_spacing = 0.5 * model_.lamp_spacing_m * f.R_G_C.col(0);
   f.lamps = {f.origin - half_spacing, f.origin + half_spacing};
-  f.beam_k = std::log(2.0) / (1.0 - std::cos(model_.lamp_half_angle_rad));
+  f.beam_k = (std::sqrt(2.0) - 1.0) / (1.0 - std::cos(model_.lamp_half_angle_rad));
   f.lamp_weight = 0.5 * model_.lamp_power;
   const double exposure = exposure_s_;
   f.dn_per_unit = 255.0 * model_.gain * exposure / kReferenceExposure;

@@ -54,8 +54,9 @@ double fbm(const Eigen::Vector3d& p, int octaves, std::uint64_t salt) {
   return sum / norm;
 }
 
-/// Value noise from a 64³ lattice table (float, periodic over 64 units): a cheap variant of
-/// value_noise() for the camera, which shades ~10⁶ hits per second.
+/// Value noise from a 32³ lattice table (float, 128 kB: stays in cache; periodic over 32 units,
+/// which the per-octave rotation hides): a cheap variant of value_noise() for the camera, which
+/// shades ~10⁶ hits per second.
 class FastNoise {
  public:
   explicit FastNoise(std::uint64_t salt) : table_(kN * kN * kN) {
@@ -96,7 +97,7 @@ class FastNoise {
   }
 
  private:
-  static constexpr int kN = 64;
+  static constexpr int kN = 32;
   static std::size_t index(int x, int y, int z) {
     return static_cast<std::size_t>(((z & (kN - 1)) * kN + (y & (kN - 1))) * kN + (x & (kN - 1)));
   }

@@ -14,6 +14,7 @@
 #include <string>
 
 #include <fire_livwo/sim/camera_model.hpp>
+#include <fire_livwo/sim/lidar_model.hpp>
 #include <fire_livwo/sim/simulator.hpp>
 
 namespace fire_livwo {
@@ -405,6 +406,29 @@ TEST(Camera, ConditionsCarryTheTransmittanceOfTheFrameAtTheScan) {
   cam.render(sim.trajectory().at(c.t));
   EXPECT_NEAR(c.camera_mean_transmittance, cam.last_mean_transmittance(), 1e-9);
   EXPECT_LT(c.camera_mean_transmittance, 0.9);
+}
+
+TEST(Camera, MineHazeTailStaysThinForTheLidar) {
+  const Scenario sc = resolve_scenario("mine");
+  const Trajectory traj(sc);
+  const World world(sc);
+  const SmokeField smoke(sc.smoke);
+  LidarSimulator lidar(sc, world, smoke, traj.centre_line());
+  const auto pose = [&traj](double t) { return traj.at(t); };
+  for (double s : {50.0, 60.0, 75.0}) {
+    // Visibility 3.912/β of the tail: ≥ 45 m, where the calibration table gives ≈ 0–3 %.
+    EXPECT_LT(smoke.beta(s), 3.912 / 45.0) << "s = " << s;
+    LidarScanStats st;
+    lidar.scan(traj.time_at_s(s), pose, &st);
+    const double fraction = static_cast<double>(st.smoke_returns) / st.beams;
+    EXPECT_LT(fraction, 0.03) << "s = " << s;
+    if (printing()) {
+      std::printf(
+          "s = %.0f m: beta %.3f /m (V = %.0f m), LiDAR smoke echoes %.2f %%, surface %d "
+          "of %d beams\n",
+          s, smoke.beta(s), 3.912 / smoke.beta(s), 100.0 * fraction, st.wall_returns, st.beams);
+    }
+  }
 }
 
 }  // namespace
