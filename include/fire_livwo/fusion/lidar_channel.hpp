@@ -16,6 +16,7 @@
 #include <fire_livwo/fusion/channel.hpp>
 #include <fire_livwo/fusion/degeneracy_projection.hpp>
 #include <fire_livwo/fusion/lidar_preprocessor.hpp>
+#include <fire_livwo/fusion/plane_fit_error.hpp>
 #include <fire_livwo/fusion/point_plane_rows.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
 #include <fire_livwo/map/point_plane_association.hpp>
@@ -87,6 +88,8 @@ class LidarChannel {
     double sum_r2 = 0.0, sum_w = 0.0;
     const Vec3d& t = ctx.x->template get<nav::p_G_I>();
     Matrix6 map_cov = Matrix6::Zero();  // Σ w · (the plane's rigid error moved to the body), G
+    const bool plane_fit = config_.map_error_common && config_.map_error_plane_fit;
+    plane_fit_.clear();
     for (const Association& a : assoc_) {
       Vector6 J;
       J.template head<3>() = a.J_theta_unit;
@@ -96,11 +99,12 @@ class LidarChannel {
       sum_r2 += a.p_I.squaredNorm();
       sum_w += w;
       if (config_.map_error_common) map_cov.noalias() += w * map_error_at(a, t);
+      if (plane_fit) plane_fit_.add(J, w, R * a.p_I + t, a.n, a.q, a.cov_nq);
       if (config_.degeneracy.debias_normal_noise) {
         Eigen::Matrix<double, 3, 6> A;
         A.template leftCols<3>() = -R * so3::hat(a.p_I);
         A.template rightCols<3>().setIdentity();
-        tilt_info.noalias() += w * A.transpose() * a.cov_n * A;
+        tilt_info.noalias() += w * A.transpose() * a.cov_nq.template topLeftCorner<3, 3>() * A;
       }
     }
     const double range_m =
@@ -115,6 +119,9 @@ class LidarChannel {
     map_cov_G_.setZero();
     if (config_.map_error_common && sum_w > 0.0) {
       map_cov_G_ = map_cov / sum_w;
+      // The matched planes' own fitting errors, common to their points (plane_fit_error.hpp),
+      // moved from the filter's (δθ, δp) to (δφ = R δθ, δp).
+      if (plane_fit) map_cov_G_ += to_world(R, plane_fit_.covariance(prior_info_));
       map_cov_G_ = 0.5 * (map_cov_G_ + map_cov_G_.transpose()).eval();
       map_pose_cov_ = to_body(R, map_cov_G_);
     }
@@ -200,7 +207,7 @@ class LidarChannel {
     Vec3d n;             // unit normal in G
     Vec3d q;             // plane centre in G
     Vec3d J_theta_unit;  // ᴵp × Rᵀn at the association state (for the prior information)
-    Mat3d cov_n;         // covariance of the plane normal
+    Matrix6 cov_nq;      // covariance of the plane fit over (n, q)
     Mat3d cov_map;       // the plane's scan-pose term Σ_qq at its centre (G, m²)
     Mat3d cov_rot;       // its attitude part Σ_φφ (G, rad²)
     Mat3d cov_rot_pos;   // Cov(δφ, δq) (G, rad·m)
@@ -239,6 +246,14 @@ class LidarChannel {
     H = lu.solve(H);
     H = 0.5 * (H + H.transpose()).eval();
     g = lu.solve(g);
+  }
+
+  // A covariance over the filter's (δθ, δp) in (δφ = R δθ in G, δp).
+  static Matrix6 to_world(const Mat3d& R, const Matrix6& C_body) {
+    Matrix6 T = Matrix6::Identity();
+    T.template topLeftCorner<3, 3>() = R;
+    const Matrix6 C = T * C_body * T.transpose();
+    return 0.5 * (C + C.transpose());
   }
 
   // A covariance over (δφ in G, δp) in the filter's (δθ = Rᵀ δφ, δp).
@@ -346,11 +361,11 @@ class LidarChannel {
       if (!associate_point_to_plane(*map_, p_I[i], cov_I[i], R, t, P_gate_, options_, out)) {
         continue;
       }
-      assoc_.push_back(Association{
-          p_I[i], out.normal_G, out.center_G, p_I[i].cross(R.transpose() * out.normal_G),
-          out.match.plane_covariance.template topLeftCorner<3, 3>(),
-          out.match.plane_pose_covariance, out.match.plane_pose_rotation_covariance,
-          out.match.plane_pose_rotation_position_covariance, 1.0 / out.sigma_m});
+      assoc_.push_back(
+          Association{p_I[i], out.normal_G, out.center_G,
+                      p_I[i].cross(R.transpose() * out.normal_G), out.match.plane_covariance,
+                      out.match.plane_pose_covariance, out.match.plane_pose_rotation_covariance,
+                      out.match.plane_pose_rotation_position_covariance, 1.0 / out.sigma_m});
     }
   }
 
@@ -370,6 +385,7 @@ class LidarChannel {
   bool map_relative_ = false;
   PointPlaneAssociationOptions options_;
   std::vector<Association> assoc_;
+  PlaneFitError plane_fit_;  // the matched planes' fitting errors (map_error_plane_fit)
   Matrix6 prior_info_ = Matrix6::Zero();
   Matrix6 map_pose_cov_ = Matrix6::Zero();  // P_m: the matched map's pose error (δθ, δp)
   DegeneracyProjection projection_;

@@ -75,6 +75,11 @@ struct LidarChannelConfig {
   /// with the heading inherited, LIVW's heading drifted to −16 mrad in Tunnel1 of the smoke-free
   /// mine (AvgErr 1.90 m over 280 m) against 0.3 mrad with it independent (AvgErr 1.16 m).
   bool map_error_inherit_heading = false;
+  /// With map_error_common: the matched planes' own FITTING errors (Σ_nq) are common too — every
+  /// point on a plane, in this frame and the later ones, sees the same fit error — so they join
+  /// the map's common error as the pose error they induce (fusion/plane_fit_error.hpp) on top of
+  /// the per-point σ². false: the fit error is only in the per-point σ², independent per point.
+  bool map_error_plane_fit = true;
   RobustConfig robust;               ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;  ///< per-direction update
 
