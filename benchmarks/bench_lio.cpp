@@ -66,6 +66,9 @@ void BM_LioFrame(benchmark::State& state) {
   config.lidar.max_update_points = static_cast<int>(state.range(0));
   // Second argument: 1 = degeneracy-aware update (default), 0 = the plain update (baseline).
   config.lidar.degeneracy.enabled = state.range(1) != 0;
+  // Third argument: 1 = the planes' fitting error common to their matches (default), 0 = only
+  // per point (the model before lidar.map_error_plane_fit, its baseline).
+  config.lidar.map_error_plane_fit = state.range(2) != 0;
   LioOdometry lio(config, Pose{cal.T_I_L.linear(), cal.T_I_L.translation()});
   lio.set_initial_pose(rec.start);
   std::size_t i = 0;
@@ -101,11 +104,12 @@ void BM_LioFrame(benchmark::State& state) {
   state.counters["frames_not_ok"] = not_ok;
 }
 BENCHMARK(BM_LioFrame)
-    ->ArgNames({"points", "aware"})
-    ->Args({900, 1})
-    ->Args({1800, 0})
-    ->Args({1800, 1})
-    ->Args({3600, 1})
+    ->ArgNames({"points", "aware", "plane_fit"})
+    ->Args({900, 1, 1})
+    ->Args({1800, 0, 1})
+    ->Args({1800, 1, 0})
+    ->Args({1800, 1, 1})
+    ->Args({3600, 1, 1})
     ->Iterations(static_cast<benchmark::IterationCount>(kMeasured))
     ->Unit(benchmark::kMillisecond);
 
