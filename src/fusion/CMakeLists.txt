@@ -4,3 +4,11 @@ fire_livwo_add_module(fusion
     rio_odometry.cpp livr_odometry.cpp
   DEPENDS fire_livwo::core fire_livwo::factors fire_livwo::map fire_livwo::detect fire_livwo::sensors
     fire_livwo::radar)
+
+# The LiDAR–inertial–visual odometry (LIV, `run --mode base`) needs the vision module and the
+# visual degeneracy detector, both OpenCV-backed: built only when they are.
+if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
+  target_sources(fire_livwo_fusion PRIVATE liv_odometry.cpp)
+  target_link_libraries(fire_livwo_fusion PUBLIC fire_livwo::vision fire_livwo::detect_visual)
+  target_compile_definitions(fire_livwo_fusion PUBLIC FIRE_LIVWO_HAVE_LIV=1)
+endif()

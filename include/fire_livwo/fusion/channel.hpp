@@ -30,6 +30,10 @@
 ///     void initialise(State& x, ComponentSigmas<State>& sigma0) const;  // values, prior σ
 ///     void process_noise(ComponentSigmas<State>& random_walk) const;    // [unit/√s]
 ///
+/// Optional, for channels of the second stage that need its prior (the geometric posterior and
+/// its covariance) before the update, e.g. to select and pre-align against it (camera):
+///     void begin_update(const State& x, const Covariance& P);
+///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
 
 #include <fire_livwo/core/pose_track.hpp>
@@ -38,6 +42,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <string>
 
 namespace fire_livwo {
 
@@ -100,6 +105,11 @@ struct ChannelReport {
   /// gate by it (wheel: 3 DoF); NaN when not computed.
   double chi2 = std::numeric_limits<double>::quiet_NaN();
   double prepare_ms = 0.0;  ///< CPU time of prepare() [ms]
+  /// The channel's own observability reading and its verdict (camera: O_V and D_V of eqs. (15),
+  /// (17)); NaN / false when it has none.
+  double observability = std::numeric_limits<double>::quiet_NaN();
+  bool degenerate = false;
+  std::string reason;  ///< why it added nothing this frame ("" when it did or has no such notion)
   /// Matched / offered at the predicted state (0 without offers).
   double match_ratio() const {
     return offered > 0 ? static_cast<double>(matched_first) / offered : 0.0;

@@ -283,6 +283,8 @@ class Odometry {
   //  2. the velocity / bias channels (wheel NHC, Doppler) on the stage-1 posterior: they shrink
   //     what the geometry left free (the corridor axis) and bound the drift when the geometry
   //     gives nothing or is rejected (FAST-LIVO2 updates its camera after the LiDAR likewise).
+  //     Channels with begin_update() see that stage's prior first (the camera selects its map
+  //     points and runs its coarse pyramid levels against it).
   void update(Result& result) {
     ScopedStageTimer timer(result.timing.update_ms);
     const State x_prior = filter_->state();
@@ -301,6 +303,12 @@ class Odometry {
       result.reason = LioNoUpdateReason::kInconsistent;
     }
     if constexpr (kHasVelocityStage) {
+      for_each_channel([&](auto& c) {  // the stage's prior, for channels that select against it
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (!C::kGeometric && has_begin_update<C>::value) {
+          c.begin_update(filter_->state(), filter_->covariance());
+        }
+      });
       result.velocity_update = update_stage<false>();
       for_each_channel([&](auto& c) {
         if constexpr (!std::decay_t<decltype(c)>::kGeometric) {
@@ -483,6 +491,12 @@ class Odometry {
   template <class C>
   struct has_initialise<C, std::void_t<decltype(std::declval<const C&>().initialise(
                                std::declval<State&>(), std::declval<ComponentSigmas<State>&>()))>>
+      : std::true_type {};
+  template <class C, class = void>
+  struct has_begin_update : std::false_type {};
+  template <class C>
+  struct has_begin_update<C, std::void_t<decltype(std::declval<C&>().begin_update(
+                                 std::declval<const State&>(), std::declval<const Covariance&>()))>>
       : std::true_type {};
   template <class C, class = void>
   struct has_process_noise : std::false_type {};

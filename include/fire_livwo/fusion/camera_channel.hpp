@@ -1,0 +1,599 @@
+#pragma once
+/// @file The camera channel of the odometry (paper §V-A-1, §V-A-3, eq. (11); FAST-LIVO2's sparse
+/// direct update): the frame's image nearest its end, the grey pyramid, the visual map points in
+/// view (vision/visual_map.hpp), the photometric factor of eq. (11) coarse to fine, and the
+/// visual degeneracy reading O_V / D_V (eqs. (15), (17)) of every image.
+///
+/// Sequential, after the geometric update (FAST-LIVO2's order; odometry.hpp's second stage): the
+/// map points are selected and their reference patches warped (A_i^r) at the LiDAR posterior, not
+/// at the IMU prediction, which is what keeps the patches within the basin of the direct
+/// alignment. Jointly (eq. (4) as written) the selection would happen at the prediction and the
+/// LiDAR's map-relative information (lidar_channel.hpp) would see a prior already sharpened by
+/// the camera.
+///
+/// Coarse to fine: begin_update() receives the stage's prior (x̂, P) and runs Gauss–Newton on the
+/// MAP problem ‖x ⊟ x̂‖²_P + Σ‖r_l(x)‖² over the pose (and τ) on levels L−1 … 0 in turn, each
+/// started from the previous level's solution (FAST-LIVO2 iterates its levels the same way, one
+/// prior). The filter's update then uses level 0 only: its first linearisation is taken at that
+/// solution x* and carried to the iterate, r(x) ≈ r(x*) + J(x*)·(x ⊟ x*), the later ones at the
+/// iterate itself, so the filter starts inside the fine level's basin and its covariance is the
+/// fine level's information (the coarse levels only move the start, they add no information).
+///
+/// The image is taken at its own stamp: with the IMU track of the frame, the camera sits on the
+/// frame-end body at T_Ie_C = T_track(t_e)⁻¹ T_track(t_img) T_I_C (the relative motion over
+/// < 0.1 s, not estimated).
+///
+/// τ (nav::inv_exposure) is an augmented component when the state has it: prior σ and random
+/// walk from the config, and — when the image records its exposure — a pseudo-measurement
+/// τ = e_first / e_image with σ relative to it (the recorded exposure as a prior, the rest
+/// estimated). Without it in the state the recorded ratio is used as a fixed τ.
+///
+/// Bad input never moves the state: no image, an image of the wrong size or encoding, a black or
+/// saturated frame, fewer than min_patches usable patches, or a correction the prior rejects
+/// (χ² gate) give "no visual update" with the reason in ChannelReport::reason.
+
+#include <fire_livwo/core/component_sigmas.hpp>
+#include <fire_livwo/core/information_accumulator.hpp>
+#include <fire_livwo/core/navigation_state.hpp>
+#include <fire_livwo/core/pose_track.hpp>
+#include <fire_livwo/detect/visual_degeneracy.hpp>
+#include <fire_livwo/fusion/camera_channel_config.hpp>
+#include <fire_livwo/fusion/channel.hpp>
+#include <fire_livwo/fusion/stage_timer.hpp>
+#include <fire_livwo/map/voxel_key.hpp>
+#include <fire_livwo/sensors/calibration.hpp>
+#include <fire_livwo/vision/image_pyramid.hpp>
+#include <fire_livwo/vision/patch_warp.hpp>
+#include <fire_livwo/vision/photometric_factor.hpp>
+#include <fire_livwo/vision/visual_map.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace fire_livwo {
+
+/// The camera and the sensors whose points feed the visual map.
+struct CameraRig {
+  CameraIntrinsics intrinsics;  ///< the camera (plumb-bob)
+  Pose T_I_C;                   ///< camera → IMU
+  Pose T_I_L;                   ///< LiDAR → IMU (candidates P^map_L, depth map, voxel look-up)
+  /// Radar → IMU when a radar channel exists: radar points on planes are candidates too
+  /// (P^map_R) and occluders in the depth map.
+  std::optional<Pose> T_I_R;
+};
+
+/// What the camera channel saw over a run.
+struct CameraChannelStats {
+  std::size_t images = 0;        ///< frames with an image
+  std::size_t bad_images = 0;    ///< ... refused (size, encoding, black, saturated)
+  std::size_t few_patches = 0;   ///< ... with fewer than min_patches usable patches
+  std::size_t gated = 0;         ///< ... whose correction the χ² gate rejected
+  std::size_t updates = 0;       ///< ... that entered the update
+  std::size_t patches_used = 0;  ///< level-0 patches over those updates
+  std::size_t degenerate = 0;    ///< images with D_V = 1
+  std::string first_bad_reason;  ///< the first refused image's reason
+};
+
+/// The camera channel over states holding (R_G_I, p_G_I) and, optionally, nav::inv_exposure.
+template <class State>
+class CameraChannel {
+ public:
+  static constexpr ChannelKind kKind = ChannelKind::kCamera;
+  static constexpr bool kGeometric = false;
+  /// τ is estimated (an augmented component of the state).
+  static constexpr bool kEstimateExposure = State::template has<nav::inv_exposure>();
+  using Factor =
+      std::conditional_t<kEstimateExposure, PhotometricFactor, PhotometricFixedExposureFactor>;
+  using Components = typename Factor::Components;
+  static constexpr int K = Components::kDof;
+  using VecK = Eigen::Matrix<double, K, 1>;
+  using MatK = Eigen::Matrix<double, K, K>;
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  using Covariance = Eigen::Matrix<double, State::kDof, State::kDof>;
+
+  /// @throws std::invalid_argument naming the key for a bad configuration or rig.
+  CameraChannel(const CameraChannelConfig& config, const CameraRig& rig)
+      : config_(validated(config)),
+        rig_(checked(rig)),
+        camera_(rig.intrinsics),
+        vmap_(config.map, camera_) {}
+
+  /// "camera".
+  const char* name() const { return "camera"; }
+  const CameraChannelConfig& config() const { return config_; }
+  const CameraChannelStats& stats() const { return stats_; }
+  const VisualMapStats& map_stats() const { return vmap_.stats(); }
+  const PinholeCamera& camera() const { return camera_; }
+  /// The last image's visual degeneracy reading.
+  const VisualDegeneracyResult& last_reading() const { return reading_; }
+  /// Level-0 patches in the last update (0 without one).
+  int last_patches() const { return used_ ? static_cast<int>(final_used_) : 0; }
+  /// The pre-aligned state x* of the last update (valid when it contributed).
+  const State& pre_aligned() const { return x_star_; }
+
+  /// τ₀ = 1 with its prior σ (Odometry calls it once at initialisation).
+  void initialise(State& x, ComponentSigmas<State>& sigma0) const {
+    if constexpr (kEstimateExposure) {
+      x.template get<nav::inv_exposure>()(0) = 1.0;
+      sigma0.template set<nav::inv_exposure>(config_.inv_exposure_prior_sigma);
+    } else {
+      (void)x, (void)sigma0;
+    }
+  }
+  /// τ's random walk (AugmentedProcessModel).
+  void process_noise(ComponentSigmas<State>& rw) const {
+    if constexpr (kEstimateExposure) {
+      rw.template set<nav::inv_exposure>(config_.inv_exposure_random_walk);
+    } else {
+      (void)rw;
+    }
+  }
+
+  /// Picks the image, reads O_V, builds the pyramid and moves the scan into the frame-end body.
+  /// False when the frame holds no usable image (the reason is in the report).
+  bool prepare(const ChannelContext<State>& ctx, ChannelReport& report) {
+    ScopedStageTimer timer(report.prepare_ms);
+    report.kind = kKind;
+    report.weight = weight_;
+    have_image_ = active_ = used_ = false;
+    selected_.clear();
+    final_used_ = 0;
+    reason_.clear();
+    map_ = ctx.map;
+    const Image* img = pick(*ctx.frame);
+    if (img == nullptr) return refuse(report, "no image in the frame", false);
+    ++stats_.images;
+    ++frame_id_;
+    reading_ = evaluate_visual_degeneracy(*img, config_.detector);
+    report.observability =
+        reading_.valid ? reading_.observability : std::numeric_limits<double>::quiet_NaN();
+    report.degenerate = reading_.degenerate;
+    stats_.degenerate += reading_.degenerate ? 1 : 0;
+    std::string why;
+    if (!rebuild_image_pyramid(*img, {config_.levels, camera_.width(), camera_.height()}, pyramid_,
+                               &why)) {
+      return refuse(report, "bad image: " + why, true);
+    }
+    if (const char* clip = clipped_frame(); clip != nullptr) return refuse(report, clip, true);
+    t_image_ = img->t + config_.time_offset_s;
+    tau_rec_ = std::numeric_limits<double>::quiet_NaN();
+    if (config_.use_recorded_exposure && std::isfinite(img->exposure_s) && img->exposure_s > 0.0) {
+      if (!(first_exposure_s_ > 0.0)) first_exposure_s_ = img->exposure_s;
+      tau_rec_ = first_exposure_s_ / img->exposure_s;
+    }
+    const Pose T_e = ctx.track->empty() ? Pose{} : ctx.track->pose_at(ctx.frame->t_end);
+    const Pose T_img = ctx.track->empty() ? Pose{} : ctx.track->pose_at(t_image_);
+    T_Ie_C_ = to_iso(T_e.inverse() * T_img * rig_.T_I_C);
+    body_points(*ctx.frame, *ctx.track, T_e);
+    have_image_ = true;
+    report.has_data = true;
+    return true;
+  }
+
+  /// Weight from the mode policy (0 switches the update off); σ grows as 1/√w.
+  void set_weight(double w) { weight_ = w; }
+  double weight() const { return weight_; }
+
+  /// At the geometric posterior (x̂, P): selection, warps and reference patches, the coarse-to-fine
+  /// pre-alignment x* and its gate (see the file comment).
+  void begin_update(const State& x, const Covariance& P) {
+    if (!have_image_ || !(weight_ > 0.0) || map_ == nullptr) return;
+    x_hat_ = x;
+    const Eigen::Isometry3d T_G_C = camera_pose(x);
+    select_and_warp(x, T_G_C);
+    if (static_cast<int>(factors_[0].size()) < config_.min_patches) {
+      ++stats_.few_patches;
+      reason_ = "no valid patches: " + std::to_string(factors_[0].size()) + " of " +
+                std::to_string(selected_.size()) + " selected (min " +
+                std::to_string(config_.min_patches) + ")";
+      return;
+    }
+    MatK P_m;
+    marginal(P, P_m);
+    const Eigen::LDLT<MatK> ldlt(P_m);
+    if (ldlt.info() != Eigen::Success) {
+      reason_ = "prior covariance not positive definite";
+      return;
+    }
+    P_inv_ = ldlt.solve(MatK::Identity());
+    x_star_ = x;
+    for (int l = config_.levels - 1; l >= 0; --l) {
+      for (int it = 0; it < config_.coarse_iterations; ++it) {
+        if (!gauss_newton_step(l)) break;
+      }
+    }
+    screen_outliers(x_star_);
+    if (static_cast<int>(alive_count()) < config_.min_patches) {
+      ++stats_.few_patches;
+      reason_ = "no valid patches: " + std::to_string(alive_count()) +
+                " left after the outlier test (min " + std::to_string(config_.min_patches) + ")";
+      return;
+    }
+    const VecK d = local_minus(x_star_, x_hat_);
+    chi2_ = d.dot(P_inv_ * d);
+    if (!std::isfinite(chi2_) || chi2_ > config_.gate_chi2) {
+      ++stats_.gated;
+      reason_ = "visual correction rejected by the gate (chi2 " + std::to_string(chi2_) + ")";
+      return;
+    }
+    active_ = true;
+  }
+
+  /// Level-0 rows (the first linearisation at x*, carried to x) and τ's exposure prior.
+  void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
+    if (!active_ || !(weight_ > 0.0)) return;
+    MatK H = MatK::Zero();
+    VecK g = VecK::Zero();
+    double cost = 0.0;
+    int n = 0;
+    const VecK shift = iteration == 0 ? local_minus(x, x_star_) : VecK::Zero();
+    FactorResidual<Factor> r;
+    FactorJacobian<Factor> J;
+    for (std::size_t i = 0; i < factors_[0].size(); ++i) {
+      if (!alive_[i]) continue;
+      if (!factors_[0][i].linearize(iteration == 0 ? x_star_ : x, r, &J)) continue;
+      if (iteration == 0) r += J * shift;
+      H.noalias() += J.transpose() * J;
+      g.noalias() += J.transpose() * r;
+      cost += r.squaredNorm();
+      ++n;
+    }
+    if (n == 0) return;
+    H *= weight_, g *= weight_, cost *= weight_;
+    add_exposure_prior(x, H, g, cost);
+    acc.template add_information<Components>(H, g, cost, n, n * kPatchArea);
+    used_ = true;
+  }
+
+  /// After the update: the final outlier count and the report.
+  void finish(const State& x, ChannelReport& report) {
+    report.offered = static_cast<int>(selected_.size());
+    report.matched_first = static_cast<int>(factors_[0].size());
+    report.chi2 = active_ ? chi2_ : std::numeric_limits<double>::quiet_NaN();
+    if (used_) {
+      screen_outliers(x);
+      final_used_ = alive_count();
+      ++stats_.updates;
+      stats_.patches_used += final_used_;
+    } else if (reason_.empty() && have_image_) {
+      reason_ = weight_ > 0.0 ? "no visual update" : "camera weight 0";
+    }
+    report.matched = used_ ? static_cast<int>(final_used_) : 0;
+    report.suppressed = have_image_ && !used_;
+    report.reason = reason_;
+  }
+
+  bool contributed() const { return used_; }
+  /// Never: an inconsistent correction is gated in begin_update(), not the whole frame.
+  bool inconsistent() const { return false; }
+  /// No geometric information (the detector O_G never reads it).
+  const Matrix6& prior_information() const { return zero_; }
+
+  /// After a usable update (and at the map's first frame): observations of the points used and
+  /// new points in the empty cells, at the posterior. Returns 0 (no geometric points).
+  std::size_t insert(VoxelMap& map, const State& x, const Matrix6& /*P_pose*/) {
+    if (!have_image_) return 0;
+    const Eigen::Isometry3d T_G_C = camera_pose(x);
+    const double tau = current_tau(x);
+    const Eigen::Isometry3d T_C_G = T_G_C.inverse();
+    std::vector<bool> occupied(static_cast<std::size_t>(vmap_.cells()), false);
+    for (std::size_t i = 0; i < selected_.size(); ++i) {
+      occupied[static_cast<std::size_t>(selected_[i].cell)] = true;
+      VisualPoint* p = VisualMap::find(map, selected_[i].ref);
+      if (p == nullptr) continue;
+      const int f = factor_of_[i];
+      if (!used_ || f < 0) continue;
+      if (!alive_[static_cast<std::size_t>(f)]) {
+        ++p->times_rejected;
+        continue;
+      }
+      const Vec3d p_C = T_C_G * p->p_G;
+      if (!PinholeCamera::is_in_front(p_C)) continue;
+      const Vec2d uv = camera_.project(p_C, nullptr);
+      if (!camera_.in_image(uv, kPatchHalfExtent, 0)) continue;
+      p->last_used = frame_id_;
+      ++p->times_used;
+      vmap_.observe(*p, pyramid_, config_.levels, uv, T_G_C, tau, frame_id_);
+    }
+    // Candidates at the posterior: P^map_L (and P^map_R) on planes.
+    const Eigen::Isometry3d T_G_Ie = body_pose(x);
+    candidates_.clear();
+    for (std::size_t i = 0; i < scan_Ie_.size(); ++i) {
+      candidates_.push_back(VisualCandidate{T_G_Ie * scan_Ie_[i], scan_source_[i]});
+    }
+    render_depth(T_C_G * T_G_Ie);
+    vmap_.add_points(map, candidates_, occupied, pyramid_, config_.levels, T_G_C, tau, frame_id_,
+                     &depth_, config_.screen);
+    return 0;
+  }
+
+ private:
+  static const CameraChannelConfig& validated(const CameraChannelConfig& c) {
+    c.validate();
+    return c;
+  }
+  static const CameraRig& checked(const CameraRig& r) {
+    const auto finite = [](const Pose& p) { return p.R.allFinite() && p.p.allFinite(); };
+    detail::require(finite(r.T_I_C) && finite(r.T_I_L) && (!r.T_I_R || finite(*r.T_I_R)),
+                    "CameraRig", "T_I_C/T_I_L/T_I_R", "non-finite", "must be finite");
+    return r;
+  }
+  static Eigen::Isometry3d to_iso(const Pose& p) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = p.R;
+    T.translation() = p.p;
+    return T;
+  }
+  static Eigen::Isometry3d body_pose(const State& x) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = x.template get<nav::R_G_I>();
+    T.translation() = x.template get<nav::p_G_I>();
+    return T;
+  }
+  Eigen::Isometry3d camera_pose(const State& x) const { return body_pose(x) * T_Ie_C_; }
+
+  bool refuse(ChannelReport& report, std::string why, bool bad) {
+    if (bad) {
+      ++stats_.bad_images;
+      if (stats_.first_bad_reason.empty()) stats_.first_bad_reason = why;
+    }
+    reason_ = std::move(why);
+    report.reason = reason_;
+    report.has_data = false;
+    return false;
+  }
+
+  // The image whose stamp is nearest the frame end.
+  const Image* pick(const Frame& f) const {
+    const Image* best = nullptr;
+    double best_dt = std::numeric_limits<double>::infinity();
+    for (const Image& im : f.images) {
+      const double dt = std::abs(im.t + config_.time_offset_s - f.t_end);
+      if (std::isfinite(dt) && dt < best_dt) best = &im, best_dt = dt;
+    }
+    return best;
+  }
+
+  // A frame almost all black or all white (level 1, every pixel): nothing to align.
+  const char* clipped_frame() const {
+    const GreyImageView v = pyramid_.level(std::min(1, pyramid_.num_levels() - 1));
+    double white = 0.0, black = 0.0;
+    for (int r = 0; r < v.height; ++r) {
+      for (int c = 0; c < v.width; ++c) {
+        const float p = v.at(r, c);
+        white += p >= config_.screen.saturation_level ? 1.0 : 0.0;
+        black += p <= config_.screen.black_level ? 1.0 : 0.0;
+      }
+    }
+    const double n = static_cast<double>(v.width) * v.height;
+    if (white > 0.9 * n) return "saturated frame";
+    if (black > 0.9 * n) return "black frame";
+    return nullptr;
+  }
+
+  // Scan (every scan_stride-th point) and radar points in the frame-end body I(t_e).
+  void body_points(const Frame& f, const PoseTrack& track, const Pose& T_e) {
+    scan_Ie_.clear();
+    scan_source_.clear();
+    const Pose T_e_inv = T_e.inverse();
+    const auto add = [&](const Vec3d& p_S, const Pose& T_I_S, double t, PointSource src) {
+      if (!p_S.allFinite() || p_S.norm() < 0.3) return;
+      const Pose T = track.empty() ? Pose{} : T_e_inv * track.pose_at(t);
+      scan_Ie_.push_back(T * (T_I_S * p_S));
+      scan_source_.push_back(src);
+    };
+    const std::size_t stride = static_cast<std::size_t>(config_.map.scan_stride);
+    for (std::size_t i = 0; i < f.scan.points.size(); i += stride) {
+      const LidarPoint& p = f.scan.points[i];
+      add(p.p_L.cast<double>(), rig_.T_I_L, f.scan.t + p.time_offset, PointSource::kLidar);
+    }
+    if (rig_.T_I_R) {
+      for (const RadarScan& s : f.radar) {
+        for (const RadarPoint& p : s.points) {
+          add(p.p_R.cast<double>(), *rig_.T_I_R, s.t, PointSource::kRadar);
+        }
+      }
+    }
+  }
+
+  void render_depth(const Eigen::Isometry3d& T_C_Ie) {
+    points_C_.clear();
+    for (const Vec3d& p : scan_Ie_) points_C_.push_back(T_C_Ie * p);
+    depth_ = render_sparse_depth(points_C_, camera_);
+  }
+
+  // Selection at x̂, then per selected point and level the warped reference patch and factor.
+  void select_and_warp(const State& x, const Eigen::Isometry3d& T_G_C) {
+    const Eigen::Isometry3d T_G_Ie = body_pose(x);
+    keys_.clear();
+    const double vs = map_->config().voxel_size_m;
+    for (const Vec3d& p : scan_Ie_) keys_.push_back(voxel_key_of(T_G_Ie * p, vs));
+    for (const VisualPointRef& r : last_refs_) keys_.push_back(r.key);
+    std::sort(keys_.begin(), keys_.end(), [](const VoxelKey& a, const VoxelKey& b) {
+      return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    });
+    keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
+    render_depth(T_G_C.inverse() * T_G_Ie);
+    selected_ = vmap_.select(*map_, keys_, T_G_C, config_.levels, &depth_, config_.screen);
+    if (static_cast<int>(selected_.size()) > config_.max_patches) {
+      std::sort(selected_.begin(), selected_.end(),
+                [](const auto& a, const auto& b) { return a.depth_m < b.depth_m; });
+      selected_.resize(static_cast<std::size_t>(config_.max_patches));
+    }
+    last_refs_.clear();
+    for (std::vector<Factor>& f : factors_) f.clear();
+    factor_of_.assign(selected_.size(), -1);
+    const double tau_fixed = std::isfinite(tau_rec_) ? tau_rec_ : 1.0;
+    for (std::size_t i = 0; i < selected_.size(); ++i) {
+      const VisualPoint& p = *selected_[i].point;
+      last_refs_.push_back(selected_[i].ref);
+      const VisualObservation& ref = p.ref();
+      Eigen::Isometry3d T_G_Cr = Eigen::Isometry3d::Identity();
+      T_G_Cr.linear() = ref.R_G_C;
+      T_G_Cr.translation() = ref.p_G_C;
+      const PatchWarp w = plane_affine_warp(camera_, T_G_Cr, T_G_C, p.p_G, p.n_G);
+      if (w.status != PatchRejection::kNone) continue;
+      for (int l = config_.levels - 1; l >= 0; --l) {
+        PhotometricPatch m;
+        m.p_G = p.p_G;
+        m.level = l;
+        m.ref_inv_exposure = ref.inv_exposure;
+        m.inv_exposure = tau_fixed;
+        m.sigma = config_.sigma_grey;
+        if (observation_patch(ref, w.uv_ref, w.A_ref_cur, l, &m.reference) !=
+            PatchRejection::kNone) {
+          continue;
+        }
+        Factor f(pyramid_.level(l), camera_, T_Ie_C_, m);
+        if (f.check(x, config_.screen) != PatchRejection::kNone) continue;
+        if (l == 0) factor_of_[i] = static_cast<int>(factors_[0].size());
+        factors_[static_cast<std::size_t>(l)].push_back(std::move(f));
+      }
+    }
+    alive_.assign(factors_[0].size(), true);
+  }
+
+  // One Gauss–Newton step of the MAP problem on level l at x*, with the prior (x̂, P_m).
+  bool gauss_newton_step(int l) {
+    const std::vector<Factor>& fs = factors_[static_cast<std::size_t>(l)];
+    if (fs.empty()) return false;
+    const VecK d = local_minus(x_star_, x_hat_);
+    MatK H = P_inv_;
+    VecK g = P_inv_ * d;
+    double cost = 0.0;
+    MatK Hm = MatK::Zero();
+    VecK gm = VecK::Zero();
+    FactorResidual<Factor> r;
+    FactorJacobian<Factor> J;
+    int n = 0;
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      if (l == 0 && !alive_[i]) continue;
+      if (!fs[i].linearize(x_star_, r, &J)) continue;
+      Hm.noalias() += J.transpose() * J;
+      gm.noalias() += J.transpose() * r;
+      ++n;
+    }
+    if (n < config_.min_patches) return false;
+    H += weight_ * Hm;
+    g += weight_ * gm;
+    add_exposure_prior(x_star_, H, g, cost);
+    const Eigen::LDLT<MatK> ldlt(H);
+    const VecK step = -ldlt.solve(g);
+    if (ldlt.info() != Eigen::Success || !step.allFinite()) return false;
+    x_star_ = local_plus(x_star_, step);
+    return step.template head<6>().cwiseAbs().maxCoeff() > 1e-6;
+  }
+
+  // τ = e_first / e_image as a pseudo-measurement (the recorded exposure as τ's prior).
+  void add_exposure_prior(const State& x, MatK& H, VecK& g, double& cost) const {
+    if constexpr (kEstimateExposure) {
+      if (!std::isfinite(tau_rec_)) return;
+      const double s = config_.recorded_exposure_sigma * tau_rec_;
+      const double r = (x.template get<nav::inv_exposure>()(0) - tau_rec_) / s;
+      H(K - 1, K - 1) += 1.0 / (s * s);
+      g(K - 1) += r / s;
+      cost += r * r;
+    } else {
+      (void)x, (void)H, (void)g, (void)cost;
+    }
+  }
+
+  // Patches whose whitened residual stays above the outlier bound at x are dropped.
+  void screen_outliers(const State& x) {
+    FactorResidual<Factor> r;
+    for (std::size_t i = 0; i < factors_[0].size(); ++i) {
+      if (!alive_[i]) continue;
+      if (!factors_[0][i].linearize(x, r, nullptr) ||
+          screen_residual(r, config_.screen) != PatchRejection::kNone) {
+        alive_[i] = false;
+      }
+    }
+  }
+  std::size_t alive_count() const {
+    return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), true));
+  }
+
+  double current_tau(const State& x) const {
+    if constexpr (kEstimateExposure) {
+      return x.template get<nav::inv_exposure>()(0);
+    } else {
+      (void)x;
+      return std::isfinite(tau_rec_) ? tau_rec_ : 1.0;
+    }
+  }
+
+  // P's block over (δθ, δp[, δτ]) in Components order.
+  static void marginal(const Covariance& P, MatK& P_m) {
+    constexpr int r0 = State::template offset<nav::R_G_I>();
+    constexpr int p0 = State::template offset<nav::p_G_I>();
+    int idx[K];
+    for (int i = 0; i < 3; ++i) idx[i] = r0 + i, idx[3 + i] = p0 + i;
+    if constexpr (kEstimateExposure) idx[6] = State::template offset<nav::inv_exposure>();
+    for (int i = 0; i < K; ++i) {
+      for (int j = 0; j < K; ++j) P_m(i, j) = P(idx[i], idx[j]);
+    }
+  }
+  // a ⊟ b over (δθ, δp[, δτ]) (right perturbation, docs/conventions.md).
+  static VecK local_minus(const State& a, const State& b) {
+    VecK d;
+    const Mat3d dR = b.template get<nav::R_G_I>().transpose() * a.template get<nav::R_G_I>();
+    d.template head<3>() = so3::Log(dR);
+    d.template segment<3>(3) = a.template get<nav::p_G_I>() - b.template get<nav::p_G_I>();
+    if constexpr (kEstimateExposure) {
+      d(6) = a.template get<nav::inv_exposure>()(0) - b.template get<nav::inv_exposure>()(0);
+    }
+    return d;
+  }
+  static State local_plus(const State& a, const VecK& d) {
+    Eigen::Matrix<double, State::kDof, 1> full = Eigen::Matrix<double, State::kDof, 1>::Zero();
+    full.template segment<3>(State::template offset<nav::R_G_I>()) = d.template head<3>();
+    full.template segment<3>(State::template offset<nav::p_G_I>()) = d.template segment<3>(3);
+    if constexpr (kEstimateExposure) full(State::template offset<nav::inv_exposure>()) = d(6);
+    return a.plus(full);
+  }
+
+  CameraChannelConfig config_;
+  CameraRig rig_;
+  PinholeCamera camera_;
+  VisualMap vmap_;
+  const VoxelMap* map_ = nullptr;
+  double weight_ = 0.0;
+  // This frame.
+  ImagePyramid pyramid_;
+  VisualDegeneracyResult reading_;
+  double t_image_ = 0.0;
+  double tau_rec_ = std::numeric_limits<double>::quiet_NaN();
+  double first_exposure_s_ = 0.0;
+  Eigen::Isometry3d T_Ie_C_ = Eigen::Isometry3d::Identity();
+  std::vector<Vec3d> scan_Ie_, points_C_;
+  std::vector<PointSource> scan_source_;
+  std::vector<VisualCandidate> candidates_;
+  std::vector<VoxelKey> keys_;
+  GreyImage depth_;
+  std::vector<VisibleVisualPoint> selected_;
+  std::vector<VisualPointRef> last_refs_;
+  std::vector<Factor> factors_[kVisualMaxLevels];
+  std::vector<int> factor_of_;  // level-0 factor of each selected point (−1: none)
+  std::vector<bool> alive_;     // level-0 factor not an outlier
+  State x_hat_, x_star_;
+  MatK P_inv_ = MatK::Identity();
+  double chi2_ = 0.0;
+  bool have_image_ = false, active_ = false, used_ = false;
+  std::size_t final_used_ = 0;
+  std::uint64_t frame_id_ = 0;
+  std::string reason_;
+  CameraChannelStats stats_;
+  Matrix6 zero_ = Matrix6::Zero();
+};
+
+}  // namespace fire_livwo

@@ -1,0 +1,77 @@
+#pragma once
+/// @file Configuration of the camera channel (paper §V-A-1, §V-A-3, eq. (11); FAST-LIVO2's
+/// sparse direct visual update) and of its visual map. Units in the key names; docs/vision.md
+/// lists every key with its default.
+
+#include <fire_livwo/core/detail/require.hpp>
+#include <fire_livwo/detect/visual_degeneracy.hpp>
+#include <fire_livwo/vision/patch_screen.hpp>
+#include <fire_livwo/vision/visual_map.hpp>
+
+#include <cmath>
+
+namespace fire_livwo {
+
+/// Everything the camera channel needs besides the rig (intrinsics and extrinsics).
+struct CameraChannelConfig {
+  /// Pyramid levels, coarse to fine (FAST-LIVO2: 3; ≤ 4, the visual map stores that many).
+  int levels = 3;
+  /// Gauss–Newton iterations on each coarse level (levels − 1 … 1) before the filter's update on
+  /// level 0 (FAST-LIVO2 iterates each level to convergence; 3 suffice from the LiDAR posterior).
+  int coarse_iterations = 3;
+  /// Photometric noise σ of a patch pixel [grey levels] (FAST-LIVO2: σ² = 100).
+  double sigma_grey = 10.0;
+  /// Fewer valid patches than this: no visual update.
+  int min_patches = 10;
+  /// Map points used per image at most (the grid already bounds them; FAST-LIVO2: ≈ 400).
+  int max_patches = 400;
+  /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
+  /// prior pose (and τ) covariance above this rejects the whole visual update (24.3: χ²₇ at
+  /// 99.9 %).
+  double gate_chi2 = 24.3;
+  /// Prior σ of the inverse exposure τ at initialisation (τ₀ = 1).
+  double inv_exposure_prior_sigma = 0.1;
+  /// Random walk of τ [1/√s] (AugmentedProcessModel): gain and illumination drift.
+  double inv_exposure_random_walk = 0.05;
+  /// Use the recorded exposure time (Image::exposure_s) as a prior on τ: τ ≈ e_first / e_image.
+  bool use_recorded_exposure = true;
+  /// σ of that prior, relative to τ [-] (auto-exposure timing and sensor gain).
+  double recorded_exposure_sigma = 0.05;
+  /// Added to every image stamp to put it on the IMU clock [s].
+  double time_offset_s = 0.0;
+  /// Patch rejection (clipping, texture, occlusion, outliers; vision/patch_screen.hpp).
+  PatchScreenOptions screen;
+  /// The visual map.
+  VisualMapConfig map;
+  /// The dark-channel detector run on every image (O_V, D_V; paper §V-C-1).
+  VisualDegeneracyConfig detector;
+
+  /// Throws std::invalid_argument naming the key and the value.
+  void validate() const {
+    constexpr const char* kOwner = "CameraChannelConfig";
+    const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    detail::require(levels >= 1 && levels <= 4, kOwner, "levels", levels, "must be in [1, 4]");
+    detail::require(coarse_iterations >= 0 && coarse_iterations <= 20, kOwner, "coarse_iterations",
+                    coarse_iterations, "must be in [0, 20]");
+    detail::require(pos(sigma_grey), kOwner, "sigma_grey", sigma_grey, "must be finite and > 0");
+    detail::require(min_patches >= 1, kOwner, "min_patches", min_patches, "must be >= 1");
+    detail::require(max_patches >= min_patches, kOwner, "max_patches", max_patches,
+                    "must be >= min_patches");
+    detail::require(pos(gate_chi2), kOwner, "gate_chi2", gate_chi2, "must be finite and > 0");
+    detail::require(pos(inv_exposure_prior_sigma), kOwner, "inv_exposure_prior_sigma",
+                    inv_exposure_prior_sigma, "must be finite and > 0");
+    detail::require(std::isfinite(inv_exposure_random_walk) && inv_exposure_random_walk >= 0.0,
+                    kOwner, "inv_exposure_random_walk", inv_exposure_random_walk,
+                    "must be finite and >= 0");
+    detail::require(pos(recorded_exposure_sigma), kOwner, "recorded_exposure_sigma",
+                    recorded_exposure_sigma, "must be finite and > 0");
+    detail::require(std::isfinite(time_offset_s), kOwner, "time_offset_s", time_offset_s,
+                    "must be finite");
+    detail::require(pos(screen.max_mean_sq_residual), kOwner, "screen.max_mean_sq_residual",
+                    screen.max_mean_sq_residual, "must be finite and > 0");
+    map.validate();
+    detector.validate();
+  }
+};
+
+}  // namespace fire_livwo
