@@ -66,8 +66,8 @@ void BM_LioFrame(benchmark::State& state) {
   config.lidar.max_update_points = static_cast<int>(state.range(0));
   // Second argument: 1 = degeneracy-aware update (default), 0 = the plain update (baseline).
   config.lidar.degeneracy.enabled = state.range(1) != 0;
-  // Third argument: 1 = the planes' fitting error common to their matches (default), 0 = only
-  // per point (the model before lidar.map_error_plane_fit, its baseline).
+  // Third argument: 1 = the planes' fitting error common to their matches too
+  // (lidar.map_error_plane_fit), 0 = only per point (the default).
   config.lidar.map_error_plane_fit = state.range(2) != 0;
   LioOdometry lio(config, Pose{cal.T_I_L.linear(), cal.T_I_L.translation()});
   lio.set_initial_pose(rec.start);

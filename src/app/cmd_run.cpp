@@ -249,9 +249,9 @@ void add_run(CLI::App& sub) {
                "the map's position error independent of the pose prior (Woodbury bound)");
   sub.add_flag("--map-error-heading-inherited", o->map_error_heading_inherited,
                "the map's heading error inherited with its position (default: independent)");
-  sub.add_flag("--map-error-plane-fit-independent", o->map_error_plane_fit_independent,
-               "the map planes' fitting error as independent noise per point only (not also as "
-               "an error common to the plane's matches)");
+  sub.add_flag("--map-error-plane-fit", o->map_error_plane_fit,
+               "the map planes' fitting error also as an error common to each plane's matches "
+               "(default: independent noise per point only)");
   sub.add_flag(
       "--radar-points-off", o->radar_points_off,
       "livr / rio: Doppler only (no radar point-to-plane rows, no radar points in the map)");

@@ -67,7 +67,7 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const
   c.lidar.map_error_rotation = !o.map_error_offset_only;
   c.lidar.map_error_correlated = !o.map_error_uncorrelated;
   c.lidar.map_error_inherit_heading = o.map_error_heading_inherited;
-  c.lidar.map_error_plane_fit = !o.map_error_plane_fit_independent;
+  c.lidar.map_error_plane_fit = o.map_error_plane_fit;
   try {
     c.policy.mode = parse_fusion_mode(mode);
   } catch (const std::invalid_argument& e) {

@@ -38,7 +38,7 @@ struct RunOptions {
   bool map_error_offset_only = false;        ///< the common map error without its rotation
   bool map_error_uncorrelated = false;       ///< the map's position error independent of the prior
   bool map_error_heading_inherited = false;  ///< the map's heading error inherited too
-  bool map_error_plane_fit_independent = false;  ///< planes' fit error per point only (old)
+  bool map_error_plane_fit = false;  ///< planes' fit error common too (lidar.map_error_plane_fit)
   bool wheel_fixed_calibration = false;  ///< wheel lever arm and scale held at the calibration
   bool radar_points_off = false;  ///< livr/rio: no radar point-to-plane rows, no radar map points
 };

@@ -79,7 +79,7 @@ struct LidarChannelConfig {
   /// point on a plane, in this frame and the later ones, sees the same fit error — so they join
   /// the map's common error as the pose error they induce (fusion/plane_fit_error.hpp) on top of
   /// the per-point σ². false: the fit error is only in the per-point σ², independent per point.
-  bool map_error_plane_fit = true;
+  bool map_error_plane_fit = false;
   RobustConfig robust;               ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;  ///< per-direction update
 
