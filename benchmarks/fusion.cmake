@@ -6,3 +6,8 @@ endif()
 if(TARGET fire_livwo::fusion)
   fire_livwo_add_benchmark(bench_channels SOURCES bench_channels.cpp LIBS fire_livwo::fusion)
 endif()
+# fusion: the camera channel's visual update per frame (≈ 400 patches, 3 levels) and its insert.
+if(TARGET fire_livwo::fusion AND TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
+  fire_livwo_add_benchmark(bench_camera_channel SOURCES bench_camera_channel.cpp
+                           LIBS fire_livwo::fusion)
+endif()

@@ -6,6 +6,9 @@
 #include <utility>
 
 #include <fire_livwo/fusion/frame_assembler.hpp>
+#ifdef FIRE_LIVWO_HAVE_LIV
+#include <fire_livwo/fusion/liv_odometry.hpp>
+#endif
 #include <fire_livwo/fusion/lio_odometry.hpp>
 #include <fire_livwo/fusion/liw_odometry.hpp>
 #include <fire_livwo/fusion/radar_odometry.hpp>
@@ -57,6 +60,30 @@ void print_wheel(const WheelChannelStats& ws, const std::string& mode) {
       ws.frames_with_twist, ws.interpolated, ws.at_own_stamp, ws.gated, ws.stale, ws.non_finite);
 }
 
+#ifdef FIRE_LIVWO_HAVE_LIV
+void print_camera(const CameraChannel<LivState>& cam) {
+  const CameraChannelStats& s = cam.stats();
+  const VisualMapStats& m = cam.map_stats();
+  if (s.images == 0) {
+    std::fprintf(stderr, "warning: --mode base read no image (topic %s): ran as LIO\n",
+                 BagTopics{}.camera.c_str());
+  }
+  std::printf(
+      "camera          %zu images: %zu updates (%.0f patches each), %zu refused, %zu too few "
+      "patches, %zu gated; D_V = 1 in %zu\n",
+      s.images, s.updates,
+      s.updates > 0 ? static_cast<double>(s.patches_used) / static_cast<double>(s.updates) : 0.0,
+      s.bad_images, s.few_patches, s.gated, s.degenerate);
+  std::printf(
+      "visual map      %zu points (%zu LiDAR, %zu radar), %zu observations, %zu converged\n",
+      m.points_created, m.lidar_points_created, m.radar_points_created, m.observations_added,
+      m.points_converged);
+  if (!s.first_bad_reason.empty()) {
+    std::printf("camera input    first refused image: %s\n", s.first_bad_reason.c_str());
+  }
+}
+#endif
+
 /// The part of a pipeline that depends on the odometry's type.
 class Pipeline {
  public:
@@ -82,6 +109,11 @@ class PipelineOf : public Pipeline {
       print_radar(odometry_.doppler(), odometry_.radar_points(), source);
     } else if constexpr (std::is_same_v<Odo, LiwOdometry>) {
       print_wheel(odometry_.wheel_stats(), mode);
+#ifdef FIRE_LIVWO_HAVE_LIV
+    } else if constexpr (std::is_same_v<Odo, LivOdometry>) {
+      (void)source;
+      print_camera(odometry_.camera());
+#endif
     } else {
       (void)mode, (void)source;
     }
@@ -121,6 +153,14 @@ struct ModeRun::Impl {
       pipeline = make_pipeline<RioOdometry>(s.truth, config, radar_mount);
     } else if (m == "livr") {
       pipeline = make_pipeline<LivrOdometry>(s.truth, config, T_I_L, radar_mount);
+#ifdef FIRE_LIVWO_HAVE_LIV
+    } else if (uses_camera(m)) {
+      CameraRig rig;
+      rig.intrinsics = cal.camera;
+      rig.T_I_C = Pose{cal.T_I_C.linear(), cal.T_I_C.translation()};
+      rig.T_I_L = T_I_L;
+      pipeline = make_pipeline<LivOdometry>(s.truth, config, CameraChannelConfig{}, rig);
+#endif
     } else if (uses_wheel(m)) {
       pipeline = make_pipeline<LiwOdometry>(s.truth, config, T_I_L,
                                             WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});

@@ -10,8 +10,13 @@
 namespace fire_livwo::app {
 
 const std::vector<std::string>& available_modes() {
-  // `full` first: it is the system; then the fixed modes it switches between, then the radar ones.
+  // `full` first: it is the system; then the fixed modes it switches between (`base` = LIV, the
+  // paper's FIRE-Base, when the vision module is built), then the radar ones.
+#ifdef FIRE_LIVWO_HAVE_LIV
+  static const std::vector<std::string> modes{"full", "base", "lio", "livw", "livr", "rio"};
+#else
   static const std::vector<std::string> modes{"full", "lio", "livw", "livr", "rio"};
+#endif
   return modes;
 }
 
@@ -50,6 +55,7 @@ std::vector<std::string> requested_modes(const RunOptions& o) {
 
 bool uses_wheel(const std::string& mode) { return mode == "livw" || mode == "full"; }
 bool uses_radar(const std::string& mode) { return mode == "rio" || mode == "livr"; }
+bool uses_camera(const std::string& mode) { return mode == "base"; }
 
 LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const std::string& mode,
                               const std::optional<RadarConfig>& radar) {

@@ -54,6 +54,8 @@ std::vector<std::string> requested_modes(const RunOptions& o);
 bool uses_wheel(const std::string& mode);
 /// True when the mode reads the radar.
 bool uses_radar(const std::string& mode);
+/// True when the mode reads the camera (`base`: LIV, the paper's FIRE-Base).
+bool uses_camera(const std::string& mode);
 
 /// The odometry configuration of one mode: the calibration's noise, the options' overrides and,
 /// for a driver radar bag, its front-end file. Throws CommandError naming the option.

@@ -181,6 +181,11 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
   row.doppler_used = doppler.matched;
   row.doppler_nis = doppler.chi2;
   row.radar_matched = r.channel(ChannelKind::kRadar).matched;
+  const ChannelReport& camera = r.channel(ChannelKind::kCamera);
+  row.o_v = camera.observability;
+  row.d_v = std::isfinite(camera.observability) && camera.degenerate ? 1 : 0;
+  row.camera_patches = camera.matched;
+  row.camera_used = camera.matched > 0 ? 1 : 0;
   row.timing = r.timing;
   rows_.push_back(row);
   check_failure(r, row);
@@ -209,6 +214,9 @@ void RunRecorder::check_failure(const OdometryFrameResult<State>& r, const Frame
 
 template void RunRecorder::record<NavState>(const OdometryFrameResult<NavState>&);
 template void RunRecorder::record<LiwState>(const OdometryFrameResult<LiwState>&);
+#ifdef FIRE_LIVWO_HAVE_LIV
+template void RunRecorder::record<LivState>(const OdometryFrameResult<LivState>&);
+#endif
 
 void RunRecorder::evaluate() {
   StampedTrajectory scored;
@@ -263,8 +271,9 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
          "iterations,converged,map_written,wheel_used,wheel_chi2,wheel_scale,wheel_scale_sigma,"
          "lever_x_m,lever_y_m,lever_z_m,lever_sigma_x_m,lever_sigma_y_m,lever_sigma_z_m,"
          "speed_mps,vel_err_mps,vel_sigma_max_mps,doppler_used,doppler_nis,radar_matched,"
-         "propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,frame_ms\n";
-  char line[1024];
+         "o_v,d_v,camera_used,camera_patches,propagate_ms,prepare_ms,detect_ms,update_ms,map_ms,"
+         "frame_ms\n";
+  char line[1280];
   for (const FrameRow& r : rows_) {
     std::snprintf(
         line, sizeof(line),
@@ -272,7 +281,7 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         "%.3f,%.3f,%.4g,%.4g,%.4g,%d,%d,"
         "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
         "3f,%d,%d,%d,%d,%.4g,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4g,%d,"
-        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+        "%.4f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
         r.err.norm(), r.sigma.x(), r.sigma.y(), r.sigma.z(), r.sigma_max, r.nees,
         1e3 * r.att_err.x(), 1e3 * r.att_err.y(), 1e3 * r.att_err.z(), 1e3 * r.att_sigma.x(),
@@ -283,8 +292,9 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale, r.wheel_scale_sigma,
         r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(), r.lever_arm_sigma.x(),
         r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.speed, r.vel_err, r.vel_sigma_max,
-        r.doppler_used, r.doppler_nis, r.radar_matched, r.timing.propagate_ms, r.timing.prepare_ms,
-        r.timing.detect_ms, r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
+        r.doppler_used, r.doppler_nis, r.radar_matched, r.o_v, r.d_v, r.camera_used,
+        r.camera_patches, r.timing.propagate_ms, r.timing.prepare_ms, r.timing.detect_ms,
+        r.timing.update_ms, r.timing.map_ms, r.timing.total_ms);
     csv << line;
   }
   if (!csv) throw CommandError("writing " + path + " failed");

@@ -20,6 +20,9 @@
 #include <fire_livwo/eval/odometry_metrics.hpp>
 #include <fire_livwo/eval/stamped_pose.hpp>
 #include <fire_livwo/fusion/lio_result.hpp>
+#ifdef FIRE_LIVWO_HAVE_LIV
+#include <fire_livwo/fusion/liv_odometry.hpp>
+#endif
 #include <fire_livwo/fusion/liw_odometry.hpp>
 
 #include "run_source.hpp"
@@ -72,6 +75,11 @@ struct FrameRow {
   int doppler_used = 0;                                           ///< Doppler rows in the update
   double doppler_nis = std::numeric_limits<double>::quiet_NaN();  ///< largest scan NIS (3 DoF)
   int radar_matched = 0;                                          ///< radar point-to-plane rows
+  // Camera channel (NaN / 0 without one).
+  double o_v = std::numeric_limits<double>::quiet_NaN();  ///< O_V of the frame's image (eq. 15)
+  int d_v = 0;                                            ///< D_V (eq. 17)
+  int camera_used = 0;                                    ///< the visual update entered
+  int camera_patches = 0;                                 ///< level-0 patches in it
   LioStageTimes timing;
 };
 
@@ -98,7 +106,8 @@ class RunRecorder {
   RunRecorder(const GroundTruth& truth, const FailureCriterion& criterion)
       : truth_(truth), criterion_(criterion) {}
 
-  /// Books one frame's result (State: NavState or LiwState, instantiated in run_report.cpp).
+  /// Books one frame's result (State: NavState, LiwState or LivState, instantiated in
+  /// run_report.cpp).
   template <class State>
   void record(const OdometryFrameResult<State>& r);
 

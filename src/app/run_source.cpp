@@ -92,7 +92,7 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
       throw CommandError(std::string("--scenario ") + scenario + ": " + e.what(), 2);
     }
     SimulatorOptions so;
-    so.camera = false;  // the modes so far use IMU + LiDAR (+ wheel)
+    so.camera = sensors.camera;  // only for the modes that read it (`base`)
     so.radar = sensors.radar;
     so.wheel = sensors.wheel;
     src.sim_ = std::make_unique<Simulator>(sc, so);

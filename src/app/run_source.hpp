@@ -35,8 +35,9 @@ struct GroundTruth {
 
 /// Which sensors a simulated scenario runs besides the IMU and the LiDAR.
 struct SimulatedSensors {
-  bool wheel = false;  ///< wheel encoders
-  bool radar = false;  ///< the 4D radar
+  bool wheel = false;   ///< wheel encoders
+  bool radar = false;   ///< the 4D radar
+  bool camera = false;  ///< the camera (rendering dominates the simulation: only when read)
 };
 
 /// Where the measurements come from.

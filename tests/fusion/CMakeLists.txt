@@ -22,6 +22,10 @@ fire_livwo_add_test(test_tracking_monitor SOURCES test_tracking_monitor.cpp LIBS
 # The camera channel and the LIV odometry need the vision module (OpenCV).
 if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
   fire_livwo_add_test(test_camera_channel SOURCES test_camera_channel.cpp LIBS fire_livwo::fusion)
+  if(TARGET fire_livwo::sim)
+    fire_livwo_add_test(test_liv_clip SOURCES test_liv_clip.cpp
+                        LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
+  endif()
 endif()
 fire_livwo_add_test(test_plane_fit_error SOURCES test_plane_fit_error.cpp LIBS fire_livwo::fusion)
 
@@ -46,8 +50,18 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
   add_test(NAME fire_livwo_run_modes_unknown
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
                    --modes lio,livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_modes_unknown --quiet)
+  if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
+    set(available_modes "full, base, lio, livw, livr, rio")
+    add_test(NAME fire_livwo_run_base_bag
+             COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                     -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_base_bag
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_base.cmake)
+  else()
+    set(available_modes "full, lio, livw, livr, rio")
+  endif()
   set_tests_properties(fire_livwo_run_modes_unknown PROPERTIES
-    PASS_REGULAR_EXPRESSION "--modes: unknown mode 'livrw' \\(available: full, lio, livw, livr, rio\\)")
+    PASS_REGULAR_EXPRESSION "--modes: unknown mode 'livrw' \\(available: ${available_modes}\\)")
   add_test(NAME fire_livwo_run_unknown_mode
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
                    --mode livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)

@@ -146,6 +146,7 @@ class CameraChannel {
     report.kind = kKind;
     report.weight = weight_;
     have_image_ = active_ = used_ = false;
+    noise_scale_ = 1.0;
     selected_.clear();
     final_used_ = 0;
     reason_.clear();
@@ -219,8 +220,20 @@ class CameraChannel {
                 " left after the outlier test (min " + std::to_string(config_.min_patches) + ")";
       return;
     }
-    const VecK d = local_minus(x_star_, x_hat_);
-    chi2_ = d.dot(P_inv_ * d);
+    // Noise from the residuals left at x*: patches are not white noise (blur, the affine warp,
+    // lamps that move with the robot), so σ grows to their rms when it exceeds σ_grey (the LiDAR
+    // channel's noise_scale likewise).
+    noise_scale_ = std::max(1.0, mean_square_residual(x_star_));
+    // Innovation gate on the pose: the visual-only correction δ_v against the prior and the
+    // visual information H, χ² = δ_vᵀ (P + H⁻¹)⁻¹ δ_v = dᵀ P⁻¹ d + dᵀ P⁻¹ H⁻¹ P⁻¹ d with d = x* ⊟ x̂
+    // the fused step. τ is left out: it follows the recorded exposure (a row of its own, not in
+    // P), so an auto-exposure step moves it by many of its random-walk σ legitimately.
+    const Eigen::Matrix<double, 6, 1> d = local_minus(x_star_, x_hat_).template head<6>();
+    const Matrix6 H = information_at(x_star_).template topLeftCorner<6, 6>() / noise_scale_;
+    const Eigen::Matrix<double, 6, 1> Pd = P_m.template topLeftCorner<6, 6>().ldlt().solve(d);
+    const Eigen::Matrix<double, 6, 1> HPd =
+        (H + Matrix6::Identity() * 1e-9 * H.trace()).ldlt().solve(Pd);
+    chi2_ = d.dot(Pd) + Pd.dot(HPd);
     if (!std::isfinite(chi2_) || chi2_ > config_.gate_chi2) {
       ++stats_.gated;
       reason_ = "visual correction rejected by the gate (chi2 " + std::to_string(chi2_) + ")";
@@ -249,7 +262,8 @@ class CameraChannel {
       ++n;
     }
     if (n == 0) return;
-    H *= weight_, g *= weight_, cost *= weight_;
+    const double w = weight_ / noise_scale_;
+    H *= w, g *= w, cost *= w;
     add_exposure_prior(x, H, g, cost);
     acc.template add_information<Components>(H, g, cost, n, n * kPatchArea);
     used_ = true;
@@ -260,6 +274,7 @@ class CameraChannel {
     report.offered = static_cast<int>(selected_.size());
     report.matched_first = static_cast<int>(factors_[0].size());
     report.chi2 = active_ ? chi2_ : std::numeric_limits<double>::quiet_NaN();
+    report.noise_scale = noise_scale_;
     if (used_) {
       screen_outliers(x);
       final_used_ = alive_count();
@@ -437,7 +452,7 @@ class CameraChannel {
     for (std::size_t i = 0; i < selected_.size(); ++i) {
       const VisualPoint& p = *selected_[i].point;
       last_refs_.push_back(selected_[i].ref);
-      const VisualObservation& ref = p.ref();
+      const VisualObservation& ref = VisualMap::closest_view(p, T_G_C.translation());
       Eigen::Isometry3d T_G_Cr = Eigen::Isometry3d::Identity();
       T_G_Cr.linear() = ref.R_G_C;
       T_G_Cr.translation() = ref.p_G_C;
@@ -519,6 +534,29 @@ class CameraChannel {
       }
     }
   }
+  // Mean whitened r_k² over the level-0 patches alive at x.
+  double mean_square_residual(const State& x) const {
+    FactorResidual<Factor> r;
+    double sum = 0.0;
+    std::size_t rows = 0;
+    for (std::size_t i = 0; i < factors_[0].size(); ++i) {
+      if (!alive_[i] || !factors_[0][i].linearize(x, r, nullptr)) continue;
+      sum += r.squaredNorm();
+      rows += kPatchArea;
+    }
+    return rows > 0 ? sum / static_cast<double>(rows) : 1.0;
+  }
+  // Σ JᵀJ of the level-0 patches alive at x (weight 1, σ_grey).
+  MatK information_at(const State& x) const {
+    FactorResidual<Factor> r;
+    FactorJacobian<Factor> J;
+    MatK H = MatK::Zero();
+    for (std::size_t i = 0; i < factors_[0].size(); ++i) {
+      if (!alive_[i] || !factors_[0][i].linearize(x, r, &J)) continue;
+      H.noalias() += J.transpose() * J;
+    }
+    return H * weight_;
+  }
   std::size_t alive_count() const {
     return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), true));
   }
@@ -588,6 +626,7 @@ class CameraChannel {
   State x_hat_, x_star_;
   MatK P_inv_ = MatK::Identity();
   double chi2_ = 0.0;
+  double noise_scale_ = 1.0;  // σ² inflation from the residuals at x* (≥ 1)
   bool have_image_ = false, active_ = false, used_ = false;
   std::size_t final_used_ = 0;
   std::uint64_t frame_id_ = 0;

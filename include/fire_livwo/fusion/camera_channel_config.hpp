@@ -26,9 +26,8 @@ struct CameraChannelConfig {
   /// Map points used per image at most (the grid already bounds them; FAST-LIVO2: ≈ 400).
   int max_patches = 400;
   /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
-  /// prior pose (and τ) covariance above this rejects the whole visual update (24.3: χ²₇ at
-  /// 99.9 %).
-  double gate_chi2 = 24.3;
+  /// prior pose covariance above this rejects the whole visual update (22.5: χ²₆ at 99.9 %).
+  double gate_chi2 = 22.5;
   /// Prior σ of the inverse exposure τ at initialisation (τ₀ = 1).
   double inv_exposure_prior_sigma = 0.1;
   /// Random walk of τ [1/√s] (AugmentedProcessModel): gain and illumination drift.

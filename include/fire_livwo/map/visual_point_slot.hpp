@@ -8,8 +8,9 @@
 /// source (a LiDAR- or a radar-derived candidate, P^map = P^map_L ∪ P^map_R) and its
 /// observations: per view the camera pose, the inverse exposure τ of that image and a small
 /// window of every pyramid level around the point's projection. One observation is the reference
-/// (the patch eq. (11) compares with); until the point converges (max observations reached) the
-/// others are kept so the reference can be re-chosen, then they are dropped (bounded memory).
+/// (the best-agreeing, most frontal view); the others are kept in a bounded window (max
+/// observations, the oldest non-reference one dropped) so the view closest to each new image can
+/// be warped from and the reference re-chosen.
 ///
 /// A window rather than a whole reference image (FAST-LIVO2 keeps a pointer to the frame): the
 /// warped 8×8 patch reaches at most (3.5·√2)·√3 ≈ 8.6 level pixels from the centre (rotation, and

@@ -15,8 +15,10 @@
 ///  - Observations (FAST-LIVO2 updateVisualMapPoints / updateReferencePatch): a point used in an
 ///    image gets a new observation when the camera moved or turned enough since its last one; the
 ///    reference is the observation whose 8×8 patch agrees best with the others (mean ZNCC) plus
-///    the cosine between its viewing ray and the normal (a frontal view warps least); at
-///    max_observations the point converges and keeps its reference only.
+///    the cosine between its viewing ray and the normal (a frontal view warps least); beyond
+///    max_observations the oldest non-reference one goes (the point counts as converged). Each
+///    image warps from the observation whose view is closest to its own (FAST-LIVO2's
+///    getCloseViewObs), not always from the reference.
 ///
 /// Here rather than in map/: the logic needs the camera, the pyramid and the warp of this module,
 /// and the map module stays header-only on core. The windows stored per observation are float
@@ -49,13 +51,13 @@ struct VisualMapConfig {
   /// Side of a selection-grid cell [level-0 px]: at most one map point per cell, the closest
   /// (FAST-LIVO2: 32 or 40 px).
   int grid_cell_px = 32;
-  /// Observations a point collects (reference included) before it converges and keeps only its
-  /// reference (FAST-LIVO2 keeps up to 30; each costs a 4.8 KB window here).
-  int max_observations = 5;
+  /// Observations a point keeps (reference included), a sliding window (FAST-LIVO2 keeps up to
+  /// 30; each costs a 4.8 KB window here).
+  int max_observations = 8;
   /// A new observation is stored when the camera moved this far from the point's last one [m] ...
-  double new_observation_distance_m = 0.5;
+  double new_observation_distance_m = 0.3;
   /// ... or its viewing direction of the point turned by this much [deg].
-  double new_observation_angle_deg = 10.0;
+  double new_observation_angle_deg = 5.0;
   /// Smallest Shi–Tomasi score (smaller eigenvalue of the 8×8 structure tensor per pixel, central
   /// differences) of a new point [grey levels²].
   double min_corner_score = 4.0;
@@ -320,7 +322,7 @@ class VisualMap {
   /// converges the point at max_observations. Returns true when an observation was added.
   bool observe(VisualPoint& p, const ImagePyramid& pyramid, int levels, const Vec2d& uv,
                const Eigen::Isometry3d& T_G_C, double inv_exposure, std::uint64_t frame) {
-    if (p.converged || p.observations.empty()) return false;
+    if (p.observations.empty()) return false;
     const VisualObservation& last = p.observations.back();
     const Vec3d c = T_G_C.translation();
     const double moved = (c - last.p_G_C).norm();
@@ -329,15 +331,30 @@ class VisualMap {
     if (moved < config_.new_observation_distance_m && cos_turn > min_cos) return false;
     p.observations.push_back(make_observation(pyramid, levels, uv, T_G_C, inv_exposure, frame));
     ++stats_.observations_added;
-    select_reference(p);
-    if (static_cast<int>(p.observations.size()) >= config_.max_observations) {
-      const VisualObservation ref = p.ref();
-      p.observations.assign(1, ref);
-      p.reference = 0;
+    if (static_cast<int>(p.observations.size()) > config_.max_observations) {
+      // Full: the oldest observation that is not the reference goes (a sliding window of views).
+      const std::size_t drop = p.reference == 0 ? 1 : 0;
+      p.observations.erase(p.observations.begin() + static_cast<std::ptrdiff_t>(drop));
+      if (p.reference > static_cast<int>(drop)) --p.reference;
+      if (!p.converged) ++stats_.points_converged;
       p.converged = true;
-      ++stats_.points_converged;
     }
+    select_reference(p);
     return true;
+  }
+
+  /// The observation of `p` whose viewing direction is closest to the one from camera centre
+  /// c_G (FAST-LIVO2's getCloseViewObs): the warp A_i^r is first order, the smaller the change
+  /// of view the smaller its error, and the less a depth error of the point shows as parallax.
+  static const VisualObservation& closest_view(const VisualPoint& p, const Vec3d& c_G) {
+    const Vec3d ray = (p.p_G - c_G).normalized();
+    std::size_t best = static_cast<std::size_t>(p.reference);
+    double best_cos = -2.0;
+    for (std::size_t i = 0; i < p.observations.size(); ++i) {
+      const double c = ray.dot((p.p_G - p.observations[i].p_G_C).normalized());
+      if (c > best_cos) best_cos = c, best = i;
+    }
+    return p.observations[best];
   }
 
   /// New points from `candidates` (positions and sources; the normal comes from the map plane
@@ -403,8 +420,10 @@ class VisualMap {
         const Vec3d ray = c.p_G - T_G_C.translation();
         if (std::abs(ray.dot(match.normal)) < 2.0 * kMinWarpViewCosine * ray.norm()) continue;
         VisualPoint p;
-        p.p_G = c.p_G;
         p.n_G = match.normal.normalized();
+        // The scan point itself, not its projection on the plane: on a rough wall the voxel plane
+        // lies centimetres off the surface, and the patch would shift by parallax in later views.
+        p.p_G = c.p_G;
         p.source = c.source;
         p.id = ++next_id_;
         p.observations.push_back(
