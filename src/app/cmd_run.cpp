@@ -184,6 +184,7 @@ void run(const RunOptions& o) {
   for (const std::string& mode : modes) {
     sensors.wheel = sensors.wheel || uses_wheel(mode);
     sensors.radar = sensors.radar || uses_radar(mode);
+    sensors.camera = sensors.camera || uses_camera(mode);
   }
   RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config);
   if (modes.size() == 1) {

@@ -68,8 +68,8 @@ TEST(PlaneFitError, MorePointsOnTheSamePlanesDoNotAverageTheirErrorDown) {
     s.add_plane(-Eigen::Vector3d::UnitY(), Eigen::Vector3d(4, -2, 0.5), cov, k, rng);
     s.add_plane(-Eigen::Vector3d::UnitX(), Eigen::Vector3d(8, 0, 0.5), cov, k, rng);
     s.add_plane(Eigen::Vector3d(0, 0.6, -0.8), Eigen::Vector3d(5, 1, 1.5), cov, k, rng);
-    s.add_plane(Eigen::Vector3d(0.3, -0.6, -0.74).normalized(), Eigen::Vector3d(6, -1, 1.6), cov,
-                k, rng);
+    s.add_plane(Eigen::Vector3d(0.3, -0.6, -0.74).normalized(), Eigen::Vector3d(6, -1, 1.6), cov, k,
+                rng);
     C[pass] = s.error.covariance(s.information);
     info_zz[pass] = s.information(5, 5);
   }
