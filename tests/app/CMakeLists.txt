@@ -1,3 +1,11 @@
+# The run report's figure writer on synthetic runs (src/app/run_figures.cpp, OpenCV only).
+if(FIRE_LIVWO_HAVE_OPENCV)
+  fire_livwo_add_test(test_run_figures
+    SOURCES test_run_figures.cpp "${PROJECT_SOURCE_DIR}/src/app/run_figures.cpp"
+    LIBS fire_livwo::core ${OpenCV_LIBS})
+  target_include_directories(test_run_figures PRIVATE "${PROJECT_SOURCE_DIR}/src/app")
+endif()
+
 # The fire_livwo program end to end: each test runs one subcommand on small fixtures.
 if(NOT TARGET fire_livwo_cli)
   return()
