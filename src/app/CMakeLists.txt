@@ -9,6 +9,12 @@ file(GLOB FIRE_LIVWO_APP_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}
 find_package(Threads REQUIRED)
 add_executable(fire_livwo_cli main.cpp command_registry.cpp run_source.cpp run_report.cpp
   run_options.cpp mode_run.cpp mode_table.cpp ${FIRE_LIVWO_APP_COMMANDS})
+# The run report's PNG figures (run_figures.hpp) need OpenCV's core, imgproc and imgcodecs.
+if(FIRE_LIVWO_HAVE_OPENCV)
+  target_sources(fire_livwo_cli PRIVATE run_figures.cpp)
+  target_link_libraries(fire_livwo_cli PRIVATE ${OpenCV_LIBS})
+  target_compile_definitions(fire_livwo_cli PRIVATE FIRE_LIVWO_HAVE_FIGURES)
+endif()
 set_target_properties(fire_livwo_cli PROPERTIES OUTPUT_NAME fire_livwo
                       RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 target_include_directories(fire_livwo_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -83,7 +83,7 @@ void create_folder(const fs::path& dir) {
 }
 
 /// One mode, fed straight from the source.
-void run_one(const std::string& mode, const RunOptions& o, RunSource& source) {
+void run_one(const std::string& mode, const RunOptions& o, RunSource& source, bool figures) {
   ModeRun run(mode, o, source);
   ProgressBar progress(!o.quiet);
   Measurement m;
@@ -100,11 +100,30 @@ void run_one(const std::string& mode, const RunOptions& o, RunSource& source) {
   progress.done();
   run.write_outputs(o.out);
   run.print(o.out);
+  if (figures) run.write_figures(o.out);
+}
+
+/// DIR/trajectories.png: every mode that ran to the end over the truth.
+void write_trajectories_figure(const std::vector<std::unique_ptr<ModeRun>>& runs,
+                               const std::vector<std::string>& errors, const fs::path& dir) {
+#ifdef FIRE_LIVWO_HAVE_FIGURES
+  std::vector<FigureRun> figure_runs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (errors[i].empty()) figure_runs.push_back(runs[i]->figure_run());
+  }
+  const std::string path = (dir / "trajectories.png").string();
+  const std::string note = write_trajectories_png(path, figure_runs).note;
+  if (!note.empty()) std::fprintf(stderr, "warning: trajectories.png: %s\n", note.c_str());
+  std::printf("figures         %s\n", path.c_str());
+#else
+  (void)runs, (void)errors, (void)dir;
+#endif
 }
 
 /// Several modes on one stream: the source is read (simulated) once on this thread and every
 /// measurement is handed to each mode's thread; each mode writes DIR/<mode>/, then the table.
-void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSource& source) {
+void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSource& source,
+              bool figures) {
   std::vector<std::unique_ptr<ModeRun>> runs;
   for (const std::string& mode : modes) runs.push_back(std::make_unique<ModeRun>(mode, o, source));
   constexpr std::size_t kQueueCapacity = 512;  // measurements per mode waiting to be processed
@@ -156,6 +175,7 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
       create_folder(dir);
       runs[i]->write_outputs(dir);
       runs[i]->print(dir);
+      if (figures) runs[i]->write_figures(dir);
       row.scores = runs[i]->recorder().scores();
     } else {
       std::printf("error           %s\n", errors[i].c_str());
@@ -166,6 +186,7 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
   std::ofstream((fs::path(o.out) / "modes.md").string()) << table;
   std::ofstream((fs::path(o.out) / "modes.csv").string()) << mode_table_csv(rows);
   std::printf("\n%s\ntable           %s/{modes.md, modes.csv}\n", table.c_str(), o.out.c_str());
+  if (figures) write_trajectories_figure(runs, errors, fs::path(o.out));
   std::size_t n_errors = 0;
   for (const std::string& e : errors) n_errors += e.empty() ? 0 : 1;
   if (n_errors > 0) {
@@ -174,7 +195,7 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
   }
 }
 
-void run(const RunOptions& o) {
+void run(const RunOptions& o, bool figures) {
   if (o.scenario.empty() == o.bag.empty()) {
     throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
   }
@@ -188,9 +209,9 @@ void run(const RunOptions& o) {
   }
   RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config);
   if (modes.size() == 1) {
-    run_one(modes.front(), o, source);
+    run_one(modes.front(), o, source, figures);
   } else {
-    run_many(modes, o, source);
+    run_many(modes, o, source, figures);
   }
 }
 
@@ -258,7 +279,10 @@ void add_run(CLI::App& sub) {
       "livr / rio: Doppler only (no radar point-to-plane rows, no radar points in the map)");
   sub.add_flag("--wheel-fixed-calibration", o->wheel_fixed_calibration,
                "wheel lever arm and scale held at the calibration (not estimated online)");
-  sub.callback([o] { run(*o); });
+  auto no_figures = std::make_shared<bool>(false);
+  sub.add_flag("--no-figures", *no_figures,
+               "no PNG figures (trajectory.png, degeneracy.png; trajectories.png with --modes)");
+  sub.callback([o, no_figures] { run(*o, !*no_figures); });
 }
 
 const CommandRegistrar kRegistrar{"run", "run the odometry on a scenario or a bag", &add_run};

@@ -237,6 +237,28 @@ void ModeRun::write_outputs(const fs::path& dir) const {
                                 r.wall_s, ms.root_voxels, ms.planes, ms.points);
 }
 
+FigureRun ModeRun::figure_run() const {
+  const Impl& r = *impl_;
+  return r.recorder.figure_run(r.mode, r.source.description, r.config.policy.o_v_threshold);
+}
+
+void ModeRun::write_figures(const fs::path& dir) const {
+#ifdef FIRE_LIVWO_HAVE_FIGURES
+  const FigureRun run = figure_run();
+  for (const std::string& note :
+       {write_trajectory_png((dir / "trajectory.png").string(), run).note,
+        write_degeneracy_png((dir / "degeneracy.png").string(), run).note}) {
+    if (!note.empty()) {
+      std::fprintf(stderr, "warning: --mode %s figures: %s\n", impl_->mode.c_str(), note.c_str());
+    }
+  }
+  std::printf("figures         %s/{trajectory.png, degeneracy.png}\n", dir.string().c_str());
+#else
+  (void)dir;
+  std::fprintf(stderr, "warning: built without OpenCV: no figures\n");
+#endif
+}
+
 void ModeRun::print(const fs::path& dir) const {
   const Impl& r = *impl_;
   r.recorder.print(r.mode, r.source.description, dir.string(), r.source.simulated(), r.wall_s);

@@ -34,6 +34,11 @@ class ModeRun {
   void finish();
   /// trajectory.tum, map.pcd, frames.csv, summary.json (and ground_truth.tum when simulated).
   void write_outputs(const std::filesystem::path& dir) const;
+  /// trajectory.png and degeneracy.png (run_figures.hpp), up to the failure of a failed run;
+  /// a figure with nothing to plot says so on stderr. Without OpenCV: a note on stderr.
+  void write_figures(const std::filesystem::path& dir) const;
+  /// The run as the figures see it (for the trajectories.png of `--modes`).
+  FigureRun figure_run() const;
   /// The figures and the channels' counts on stdout.
   void print(const std::filesystem::path& dir) const;
   /// The recorder (frames so far; scores after finish()).

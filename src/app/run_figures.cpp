@@ -430,8 +430,10 @@ TrajectoryFigure draw_trajectories(const std::string& path, const std::vector<Fi
   cv::circle(img, {lx + 8, ly - 5}, 6, sc(FigureColours::kTruth), 2, cv::LINE_8);
   text(img, "start", {lx + 22, ly}, kTickFont);
   lx += 22 + text_width("start", kTickFont) + 22;
-  cross(img, {lx + 8, ly - 5}, sc(FigureColours::kFailure), 6, 2);
-  text(img, "failure", {lx + 22, ly}, kTickFont);
+  if (std::any_of(runs.begin(), runs.end(), [](const FigureRun& r) { return r.failed; })) {
+    cross(img, {lx + 8, ly - 5}, per_mode_colours ? kBlack : sc(FigureColours::kFailure), 6, 2);
+    text(img, "failure", {lx + 22, ly}, kTickFont);
+  }
 
   // Layout: a wide route gets the top view across the figure with x(t), y(t) side by side
   // below it; a compact one gets the top view on the left and x(t), y(t) stacked on the right.
@@ -666,9 +668,6 @@ DegeneracyFigure write_degeneracy_png(const std::string& path, const FigureRun& 
     const int py = to_px(fig.o_g.px_y(threshold));
     dashed_line(img, {fig.o_g.left, py}, {fig.o_g.left + fig.o_g.width, py},
                 sc(FigureColours::kThreshold), 2);
-    const std::string l = "O_G th = " + fmt("%g", threshold);
-    text(img, l, {fig.o_g.left + fig.o_g.width - text_width(l, kTickFont) - 6, py - 6}, kTickFont,
-         sc(FigureColours::kThreshold));
   }
   {
     std::vector<double> x, y;
@@ -686,13 +685,20 @@ DegeneracyFigure write_degeneracy_png(const std::string& path, const FigureRun& 
     const int py = to_px(fig.o_v.px_y(run.o_v_threshold));
     dashed_line(img, {fig.o_v.left, py}, {fig.o_v.left + fig.o_v.width, py},
                 sc(FigureColours::kThreshold), 2);
-    const std::string l = "O_V th = " + fmt("%g", run.o_v_threshold);
-    text(img, l, {fig.o_v.left + fig.o_v.width - text_width(l, kTickFont) - 6, py - 6}, kTickFont,
-         sc(FigureColours::kThreshold));
     std::vector<double> x, y;
     for (std::size_t i = 0; i < n; ++i) x.push_back(xof(fr[i])), y.push_back(fr[i].o_v);
     series(img, fig.o_v, x, y, sc(FigureColours::kOv), 2);
   }
+  // Threshold labels over the data, on a white box.
+  const auto threshold_label = [&](const PlotAxes& a, double value, const std::string& name) {
+    const std::string l = name + " th = " + fmt("%g", value);
+    const int tw = text_width(l, kTickFont);
+    const cv::Point at(a.left + a.width - tw - 8, to_px(a.px_y(value)) - 8);
+    cv::rectangle(img, cv::Rect(at.x - 3, at.y - 15, tw + 6, 19), kWhite, cv::FILLED);
+    text(img, l, at, kTickFont, sc(FigureColours::kThreshold));
+  };
+  if (std::isfinite(threshold)) threshold_label(fig.o_g, threshold, "O_G");
+  if (camera) threshold_label(fig.o_v, run.o_v_threshold, "O_V");
 
   // Tracking strip: each frame's state up to the next frame.
   {

@@ -11,6 +11,9 @@
 #include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/eval/interpolate.hpp>
 #include <fire_livwo/eval/metrics_json.hpp>
+#ifdef FIRE_LIVWO_HAVE_LIV
+#include <fire_livwo/fusion/full_odometry.hpp>
+#endif
 
 #include "command_registry.hpp"
 
@@ -108,6 +111,7 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
   row.reason = to_string(r.reason);
   row.tracking = to_string(r.tracking);
   row.mode = to_string(r.decision.mode);
+  row.p = r.T_G_I.p;
   const Eigen::Matrix3d P_pp = r.covariance.template block<3, 3>(NavState::offset<nav::p_G_I>(),
                                                                  NavState::offset<nav::p_G_I>());
   row.sigma = P_pp.diagonal().cwiseMax(0.0).cwiseSqrt();
@@ -133,6 +137,7 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
     row.o_g = r.geometric.observability;
     row.s_p = r.geometric.s_p();
     row.s_r = r.geometric.s_r();
+    row.o_g_threshold = r.geometric.threshold;
   }
   row.d_g = r.decision.geometric_degenerate ? 1 : 0;
   const ChannelReport& lidar = r.channel(ChannelKind::kLidar);
@@ -216,6 +221,7 @@ template void RunRecorder::record<NavState>(const OdometryFrameResult<NavState>&
 template void RunRecorder::record<LiwState>(const OdometryFrameResult<LiwState>&);
 #ifdef FIRE_LIVWO_HAVE_LIV
 template void RunRecorder::record<LivState>(const OdometryFrameResult<LivState>&);
+template void RunRecorder::record<FullState>(const OdometryFrameResult<FullState>&);
 #endif
 
 void RunRecorder::evaluate() {
@@ -364,9 +370,50 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
   js << "  \"imu_rejected\": " << imu_rejected_ << ",\n";
   js << "  \"imu_gaps\": " << imu_gaps_ << ",\n";
   js << "  \"map\": {\"root_voxels\": " << map_voxels << ", \"planes\": " << map_planes
-     << ", \"points\": " << map_points << "}\n";
+     << ", \"points\": " << map_points << "},\n";
+  // The stretches in one mode (each ends where the next begins), over the whole run.
+  js << "  \"switches\": [";
+  const std::vector<ModeInterval> intervals = mode_intervals(figure_run(mode, source, 0.4).frames);
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    const ModeInterval& m = intervals[i];
+    js << (i == 0 ? "\n" : ",\n") << "    {\"mode\": " << json_string(m.mode)
+       << ", \"t_start\": " << num(m.t_start) << ", \"t_end\": " << num(m.t_end)
+       << ", \"s_start\": " << num(m.s_start) << ", \"s_end\": " << num(m.s_end)
+       << ", \"frames\": " << m.frames << "}";
+  }
+  js << (intervals.empty() ? "]\n" : "\n  ]\n");
   js << "}\n";
   if (!js) throw CommandError("writing " + path + " failed");
+}
+
+FigureRun RunRecorder::figure_run(const std::string& mode, const std::string& source,
+                                  double o_v_threshold) const {
+  FigureRun run;
+  run.mode = mode;
+  run.source = source;
+  run.failed = failed_;
+  run.failure_t = failure_t_;
+  run.failure_reason = failure_reason_;
+  run.avg_err_m = metrics_.control_points_used > 0 ? metrics_.avg_err_m
+                                                   : std::numeric_limits<double>::quiet_NaN();
+  run.o_v_threshold = o_v_threshold;
+  run.frames.reserve(rows_.size());
+  for (const FrameRow& r : rows_) {
+    FigureFrame f;
+    f.t = r.t;
+    f.s = r.s;
+    f.p = r.p;
+    f.p_true = r.p - r.err;  // NaN without ground truth
+    f.mode = r.mode;
+    f.tracking = r.tracking;
+    f.o_g = r.o_g;
+    f.o_g_threshold = r.o_g_threshold;
+    f.o_v = r.o_v;
+    f.d_g = r.d_g;
+    f.d_v = r.d_v;
+    run.frames.push_back(std::move(f));
+  }
+  return run;
 }
 
 RunScores RunRecorder::scores() const {

@@ -25,6 +25,7 @@
 #endif
 #include <fire_livwo/fusion/liw_odometry.hpp>
 
+#include "run_figures.hpp"
 #include "run_source.hpp"
 
 namespace fire_livwo::app {
@@ -44,6 +45,7 @@ struct FrameRow {
   const char* reason = "";
   const char* tracking = "";
   const char* mode = "";
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< estimated position p_G_I [m]
   Eigen::Vector3d err = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d sigma = Eigen::Vector3d::Zero();         ///< per axis of G [m]
   double sigma_max = 0.0;                                  ///< worst axis [m]
@@ -52,6 +54,7 @@ struct FrameRow {
   Eigen::Vector3d att_err = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d att_sigma = Eigen::Vector3d::Zero();
   double o_g = std::numeric_limits<double>::quiet_NaN(), s_p = 0.0, s_r = 0.0;
+  double o_g_threshold = std::numeric_limits<double>::quiet_NaN();  ///< what O_G was compared with
   int d_g = 0, dropped = 0, iterations = 0, converged = 0, map_written = 0;
   Eigen::Matrix<double, 6, 1> weak = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Zero();
@@ -131,6 +134,10 @@ class RunRecorder {
   void write_summary_json(const std::string& path, const std::string& mode,
                           const std::string& source, double wall_s, std::size_t map_voxels,
                           std::size_t map_planes, std::size_t map_points) const;
+  /// The frames as the figures see them (run_figures.hpp), with the failure and AvgErr (after
+  /// evaluate()); `o_v_threshold` is the policy's.
+  FigureRun figure_run(const std::string& mode, const std::string& source,
+                       double o_v_threshold) const;
   /// The figures on stdout.
   void print(const std::string& mode, const std::string& source, const std::string& out,
              bool simulated, double wall_s) const;

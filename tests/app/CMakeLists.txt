@@ -12,6 +12,16 @@ if(NOT TARGET fire_livwo_cli)
 endif()
 set(data "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# run: the report's figures on the wheel corridor clip (--modes lio,full, a failed run,
+# --no-figures) and summary.json's switches.
+if(FIRE_LIVWO_HAVE_OPENCV AND TARGET fire_livwo::sim)
+  add_test(NAME cli_run_writes_the_figures
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                   -DSCENARIO=${PROJECT_SOURCE_DIR}/tests/fusion/data/wheel_corridor.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_figures
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_figures.cmake)
+endif()
+
 # eval: the estimate drifts 1 mm/s along x, so at the control points (t = 2, 7, ..., 97 s) the
 # error is 1 mm·t: AvgErr = 0.0495 m, final error 0.100 m over 50.5 m.
 add_test(NAME cli_eval_scores_a_trajectory
