@@ -6,7 +6,8 @@ if(NOT FIRE_LIVWO_HAVE_YAML_CPP)
   return()
 endif()
 
-set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp radar_config_io.cpp)
+set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp radar_config_io.cpp
+    sensor_bag_config_io.cpp)
 set(FIRE_LIVWO_IO_BAG OFF)
 if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   # The message packages are header-only; their catkin configs need genmsg, so look for the
@@ -32,7 +33,7 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
 endif()
 if(FIRE_LIVWO_IO_BAG)
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_structure.cpp bag_codec.cpp bag_reader.cpp bag_writer.cpp
-       radar_bag_reader.cpp)
+       radar_bag_reader.cpp message_decoders.cpp sensor_bag_reader.cpp)
 else()
   message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage, roslz4, bzip2 and the sensor_msgs, nav_msgs, std_msgs headers)")
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io_unavailable.cpp)
@@ -41,6 +42,16 @@ endif()
 fire_livwo_add_module(io SOURCES ${FIRE_LIVWO_IO_SOURCES} DEPENDS fire_livwo::sensors fire_livwo::radar
                       PACKAGES "yaml-cpp")
 target_link_libraries(fire_livwo_io PRIVATE yaml-cpp)
+# The camera decoders demosaic Bayer images and decode CompressedImage (JPEG, PNG) with OpenCV;
+# without it those encodings are refused with a message saying so.
+set(FIRE_LIVWO_IO_OPENCV OFF CACHE INTERNAL "io decodes Bayer and compressed images (OpenCV)")
+if(FIRE_LIVWO_IO_BAG AND FIRE_LIVWO_HAVE_OPENCV AND TARGET opencv_imgcodecs)
+  set(FIRE_LIVWO_IO_OPENCV ON CACHE INTERNAL "io decodes Bayer and compressed images (OpenCV)")
+  target_compile_definitions(fire_livwo_io PRIVATE FIRE_LIVWO_IO_HAVE_OPENCV=1)
+  target_include_directories(fire_livwo_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(fire_livwo_io PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  set_property(GLOBAL APPEND PROPERTY FIRE_LIVWO_PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs")
+endif()
 if(FIRE_LIVWO_IO_BAG)
   # Consumers test FIRE_LIVWO_HAVE_ROSBAG_STORAGE to know whether BagReader/BagWriter work.
   target_compile_definitions(fire_livwo_io PUBLIC FIRE_LIVWO_HAVE_ROSBAG_STORAGE=1)

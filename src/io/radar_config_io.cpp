@@ -8,29 +8,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "radar_config_sections.hpp"
 #include "strict_yaml.hpp"
 
 namespace fire_livwo {
-namespace {
+namespace io_detail {
 
-using io_detail::above;
-using io_detail::at_least;
-using io_detail::Range;
-using io_detail::YamlMap;
-
-RadarConfig read(const YAML::Node& root_node, const std::string& source) {
-  RadarConfig c;
-  YamlMap root(root_node, "", source);
-
-  YamlMap bag = root.child("bag");
-  c.bag.radar_topic = bag.text("radar_topic");
-  c.bag.trigger_topic = bag.text_or("trigger_topic", c.bag.trigger_topic);
-  c.bag.imu_topic = bag.text_or("imu_topic", c.bag.imu_topic);
-  c.bag.trigger_max_age_s =
-      bag.number_or("trigger_max_age_s", c.bag.trigger_max_age_s, at_least(0.0));
-  c.bag.stamp_offset_s = bag.number_or("stamp_offset_s", c.bag.stamp_offset_s, Range{-1.0, 1.0});
-  bag.finish();
-
+void read_radar_front_end(YamlMap& root, RadarConfig& c) {
   YamlMap f = root.child("fields");
   c.fields.x = f.text_or("x", c.fields.x);
   c.fields.y = f.text_or("y", c.fields.y);
@@ -100,18 +84,47 @@ RadarConfig read(const YAML::Node& root_node, const std::string& source) {
     c.has_extrinsic = true;
     x.finish();
   }
-  YamlMap im = root.child_or_empty("imu");
-  ImuNoise& n = c.imu;
+  YamlMap od = root.child_or_empty("odometry");
+  c.doppler_sigma_mps = od.number_or("doppler_sigma_mps", c.doppler_sigma_mps, above(0.0));
+  c.time_offset_s = od.number_or("time_offset_s", c.time_offset_s, Range{-1.0, 1.0});
+  od.finish();
+}
+
+ImuNoise read_imu_noise(YamlMap& im, ImuNoise n) {
   n.gyro_noise_density = im.number_or("gyro_noise_density", n.gyro_noise_density, above(0.0));
   n.acc_noise_density = im.number_or("acc_noise_density", n.acc_noise_density, above(0.0));
   n.gyro_bias_random_walk =
       im.number_or("gyro_bias_random_walk", n.gyro_bias_random_walk, above(0.0));
   n.acc_bias_random_walk = im.number_or("acc_bias_random_walk", n.acc_bias_random_walk, above(0.0));
   im.finish();
-  YamlMap od = root.child_or_empty("odometry");
-  c.doppler_sigma_mps = od.number_or("doppler_sigma_mps", c.doppler_sigma_mps, above(0.0));
-  c.time_offset_s = od.number_or("time_offset_s", c.time_offset_s, Range{-1.0, 1.0});
-  od.finish();
+  return n;
+}
+
+}  // namespace io_detail
+
+namespace {
+
+using io_detail::above;
+using io_detail::at_least;
+using io_detail::Range;
+using io_detail::YamlMap;
+
+RadarConfig read(const YAML::Node& root_node, const std::string& source) {
+  RadarConfig c;
+  YamlMap root(root_node, "", source);
+
+  YamlMap bag = root.child("bag");
+  c.bag.radar_topic = bag.text("radar_topic");
+  c.bag.trigger_topic = bag.text_or("trigger_topic", c.bag.trigger_topic);
+  c.bag.imu_topic = bag.text_or("imu_topic", c.bag.imu_topic);
+  c.bag.trigger_max_age_s =
+      bag.number_or("trigger_max_age_s", c.bag.trigger_max_age_s, at_least(0.0));
+  c.bag.stamp_offset_s = bag.number_or("stamp_offset_s", c.bag.stamp_offset_s, Range{-1.0, 1.0});
+  bag.finish();
+
+  io_detail::read_radar_front_end(root, c);
+  YamlMap im = root.child_or_empty("imu");
+  c.imu = io_detail::read_imu_noise(im, c.imu);
   root.finish();
   return c;
 }
