@@ -7,6 +7,7 @@
 
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #ifdef FIRE_LIVWO_HAVE_LIV
+#include <fire_livwo/fusion/full_odometry.hpp>
 #include <fire_livwo/fusion/liv_odometry.hpp>
 #endif
 #include <fire_livwo/fusion/lio_odometry.hpp>
@@ -23,7 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void print_radar(const DopplerChannel<NavState>& doppler, const RadarPointChannel<NavState>& points,
+template <class State>
+void print_radar(const DopplerChannel<State>& doppler, const RadarPointChannel<State>& points,
                  const RunSource& source) {
   const RadarFrontEndStats& fe = doppler.front_end().stats();
   const DopplerChannelStats& ds = doppler.stats();
@@ -61,12 +63,13 @@ void print_wheel(const WheelChannelStats& ws, const std::string& mode) {
 }
 
 #ifdef FIRE_LIVWO_HAVE_LIV
-void print_camera(const CameraChannel<LivState>& cam) {
+template <class State>
+void print_camera(const CameraChannel<State>& cam, const std::string& mode) {
   const CameraChannelStats& s = cam.stats();
   const VisualMapStats& m = cam.map_stats();
   if (s.images == 0) {
-    std::fprintf(stderr, "warning: --mode base read no image (topic %s): ran as LIO\n",
-                 BagTopics{}.camera.c_str());
+    std::fprintf(stderr, "warning: --mode %s read no image (topic %s): ran without the camera\n",
+                 mode.c_str(), BagTopics{}.camera.c_str());
   }
   std::printf(
       "camera          %zu images: %zu updates (%.0f patches each), %zu refused, %zu too few "
@@ -112,7 +115,11 @@ class PipelineOf : public Pipeline {
 #ifdef FIRE_LIVWO_HAVE_LIV
     } else if constexpr (std::is_same_v<Odo, LivOdometry>) {
       (void)source;
-      print_camera(odometry_.camera());
+      print_camera(odometry_.camera(), mode);
+    } else if constexpr (std::is_same_v<Odo, FullOdometry>) {
+      print_radar(odometry_.doppler(), odometry_.radar_points(), source);
+      print_wheel(odometry_.wheel_stats(), mode);
+      print_camera(odometry_.camera(), mode);
 #endif
     } else {
       (void)mode, (void)source;
@@ -149,21 +156,26 @@ struct ModeRun::Impl {
     const Calibration& cal = s.calibration;
     const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
     const RadarMounting radar_mount{cal.T_I_R.linear(), cal.T_I_R.translation()};
+    const WheelMounting wheel_mount{cal.R_I_W, cal.p_I_W, cal.wheel_scale};
+#ifdef FIRE_LIVWO_HAVE_LIV
+    CameraRig rig;
+    rig.intrinsics = cal.camera;
+    rig.T_I_C = Pose{cal.T_I_C.linear(), cal.T_I_C.translation()};
+    rig.T_I_L = T_I_L;
+#endif
     if (m == "rio") {
       pipeline = make_pipeline<RioOdometry>(s.truth, config, radar_mount);
     } else if (m == "livr") {
       pipeline = make_pipeline<LivrOdometry>(s.truth, config, T_I_L, radar_mount);
 #ifdef FIRE_LIVWO_HAVE_LIV
+    } else if (uses_full_system(m)) {
+      pipeline = make_pipeline<FullOdometry>(s.truth, config, CameraChannelConfig{},
+                                             FullRig{rig, radar_mount, wheel_mount});
     } else if (uses_camera(m)) {
-      CameraRig rig;
-      rig.intrinsics = cal.camera;
-      rig.T_I_C = Pose{cal.T_I_C.linear(), cal.T_I_C.translation()};
-      rig.T_I_L = T_I_L;
       pipeline = make_pipeline<LivOdometry>(s.truth, config, CameraChannelConfig{}, rig);
 #endif
     } else if (uses_wheel(m)) {
-      pipeline = make_pipeline<LiwOdometry>(s.truth, config, T_I_L,
-                                            WheelMounting{cal.R_I_W, cal.p_I_W, cal.wheel_scale});
+      pipeline = make_pipeline<LiwOdometry>(s.truth, config, T_I_L, wheel_mount);
     } else {
       pipeline = make_pipeline<LioOdometry>(s.truth, config, T_I_L);
     }

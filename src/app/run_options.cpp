@@ -11,9 +11,11 @@ namespace fire_livwo::app {
 
 const std::vector<std::string>& available_modes() {
   // `full` first: it is the system; then the fixed modes it switches between (`base` = LIV, the
-  // paper's FIRE-Base, when the vision module is built), then the radar ones.
+  // paper's FIRE-Base, when the vision module is built), the radar–inertial one and `all`
+  // (every channel always on).
 #ifdef FIRE_LIVWO_HAVE_LIV
-  static const std::vector<std::string> modes{"full", "base", "lio", "livw", "livr", "rio"};
+  static const std::vector<std::string> modes{"full", "base",  "lio", "livw",
+                                              "livr", "livrw", "rio", "all"};
 #else
   static const std::vector<std::string> modes{"full", "lio", "livw", "livr", "rio"};
 #endif
@@ -53,9 +55,21 @@ std::vector<std::string> requested_modes(const RunOptions& o) {
   return modes;
 }
 
-bool uses_wheel(const std::string& mode) { return mode == "livw" || mode == "full"; }
-bool uses_radar(const std::string& mode) { return mode == "rio" || mode == "livr"; }
-bool uses_camera(const std::string& mode) { return mode == "base"; }
+bool uses_full_system(const std::string& mode) {
+#ifdef FIRE_LIVWO_HAVE_LIV
+  return mode == "full" || mode == "livrw" || mode == "all";
+#else
+  (void)mode;
+  return false;
+#endif
+}
+bool uses_wheel(const std::string& mode) {
+  return mode == "livw" || mode == "full" || uses_full_system(mode);
+}
+bool uses_radar(const std::string& mode) {
+  return mode == "rio" || mode == "livr" || uses_full_system(mode);
+}
+bool uses_camera(const std::string& mode) { return mode == "base" || uses_full_system(mode); }
 
 LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const std::string& mode,
                               const std::optional<RadarConfig>& radar) {
@@ -82,8 +96,8 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const
   const auto& known = available_modes();
   if (std::find(known.begin(), known.end(), mode) == known.end()) {
     throw CommandError("--mode " + mode + " is not available yet (modes: " + joined(known) +
-                           "; full = LiDAR + wheel with the wheel switched on by D_G until the "
-                           "camera arrives)",
+                           "; without the vision module `full` is LiDAR + wheel, the wheel "
+                           "switched on by D_G)",
                        2);
   }
   if (!o.radar_config.empty() && mode != "rio") {

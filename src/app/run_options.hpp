@@ -50,6 +50,10 @@ const std::vector<std::string>& available_modes();
 /// Throws CommandError (status 2) naming an unknown or repeated mode.
 std::vector<std::string> requested_modes(const RunOptions& o);
 
+/// True when the mode runs the full system (FullOdometry: every channel, weights from the mode
+/// policy): `full` (adaptive), `livrw` and `all` — with the vision module; without it `full` is
+/// LIO + wheel (LiwOdometry).
+bool uses_full_system(const std::string& mode);
 /// True when the mode reads the wheel encoders.
 bool uses_wheel(const std::string& mode);
 /// True when the mode reads the radar.

@@ -49,22 +49,27 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_modes.cmake)
   add_test(NAME fire_livwo_run_modes_unknown
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
-                   --modes lio,livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_modes_unknown --quiet)
+                   --modes lio,nosuch --out ${CMAKE_CURRENT_BINARY_DIR}/run_modes_unknown --quiet)
   if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
-    set(available_modes "full, base, lio, livw, livr, rio")
+    set(available_modes "full, base, lio, livw, livr, livrw, rio, all")
     add_test(NAME fire_livwo_run_base_bag
              COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
                      -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_base_bag
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_base.cmake)
+    add_test(NAME fire_livwo_run_full_clip
+             COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                     -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_full_clip
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_full.cmake)
   else()
     set(available_modes "full, lio, livw, livr, rio")
   endif()
   set_tests_properties(fire_livwo_run_modes_unknown PROPERTIES
-    PASS_REGULAR_EXPRESSION "--modes: unknown mode 'livrw' \\(available: ${available_modes}\\)")
+    PASS_REGULAR_EXPRESSION "--modes: unknown mode 'nosuch' \\(available: ${available_modes}\\)")
   add_test(NAME fire_livwo_run_unknown_mode
            COMMAND fire_livwo_cli run --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/lio_tunnel.yaml
-                   --mode livrw --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)
+                   --mode nosuch --out ${CMAKE_CURRENT_BINARY_DIR}/run_unknown_mode --quiet)
   set_tests_properties(fire_livwo_run_unknown_mode PROPERTIES
-    PASS_REGULAR_EXPRESSION "--mode livrw is not available yet")
+    PASS_REGULAR_EXPRESSION "--mode = 'nosuch': must be one of")
 endif()

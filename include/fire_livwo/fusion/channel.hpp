@@ -10,6 +10,7 @@
 ///     // the pose information block the detector reads. Fills report; false: no data this frame.
 ///     bool prepare(const ChannelContext<State>& ctx, ChannelReport& report);
 ///     void set_weight(double w);                  // from the ModePolicy; 0 switches it off
+///     double weight() const;                      // (off: no rows, no map insertion)
 ///     // The measurement model of IteratedEskf::update() (re-association per iteration).
 ///     void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc);
 ///     // After the update: counts, the final noise scale, whether it constrained the state.
@@ -19,7 +20,7 @@
 ///     // Pose information at the predicted state over (δθ, δp) (raw, before any projection).
 ///     const Eigen::Matrix<double, 6, 6>& prior_information() const;
 ///     // Insert this frame's data into the shared map at the posterior (only after a usable
-///     // update); geometric channels only, the others return 0.
+///     // update, and only while its weight is > 0); channels without map data return 0.
 ///     std::size_t insert(VoxelMap& map, const State& x, const Matrix6& P_pose);
 ///   };
 ///

@@ -401,7 +401,13 @@ class Odometry {
   void write_channels(Result& result) {
     const Matrix6 P_pose = pose_covariance();
     std::size_t inserted = 0;
-    for_each_channel([&](auto& c) { inserted += c.insert(map_, filter_->state(), P_pose); });
+    // A channel the mode policy switched off writes nothing either: in `full` the radar is off
+    // outside LIVR / LIVRW, and its points (10× the LiDAR's range noise) would otherwise enter the
+    // planes the LiDAR matches (on the LIV clip: 20,900 radar points in the map, AvgErr 0.045 m
+    // against LIV's 0.036 m with the same channels on).
+    for_each_channel([&](auto& c) {
+      if (c.weight() > 0.0) inserted += c.insert(map_, filter_->state(), P_pose);
+    });
     map_.update_local_map(filter_->state().template get<nav::p_G_I>());
     result.map_written = true;
     result.map_inserted = inserted;
