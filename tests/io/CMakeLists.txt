@@ -16,3 +16,17 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND TARGET
                              "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}")
   target_link_libraries(test_io_bag_hardening PRIVATE ${FIRE_LIVWO_ROSBAG_LIBRARIES})
 endif()
+if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND FIRE_LIVWO_IO_OPENCV)
+  # The message decoders (every layout, encoding and unit; malformed inputs) and the configured
+  # bag reader with its presets; both reach the io module's private Livox message traits.
+  fire_livwo_add_test(test_io_message_decoders SOURCES test_message_decoders.cpp
+                      LIBS fire_livwo::io opencv_core opencv_imgcodecs)
+  fire_livwo_add_test(test_io_sensor_bag_reader SOURCES test_sensor_bag_reader.cpp
+                      LIBS fire_livwo::io fire_livwo::radar)
+  foreach(t IN ITEMS test_io_message_decoders test_io_sensor_bag_reader)
+    target_include_directories(${t} PRIVATE "${PROJECT_SOURCE_DIR}/src/io")
+    target_include_directories(${t} SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
+                               "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}" ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(${t} PRIVATE ${FIRE_LIVWO_ROSBAG_LIBRARIES})
+  endforeach()
+endif()
