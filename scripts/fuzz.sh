@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Bounded fuzzing of the decoders that read bytes from strangers (docs/fuzzing.md).
-#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]    (default 60 s; all targets)
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]    (default 60 s; all targets:
+#   pointcloud2 message bag config sensor_messages)
 # Configures build/fuzz with clang (libFuzzer + AddressSanitizer + UBSan), builds the fuzzers,
 # writes the seed corpora (the library's own bags and messages, the real TI bag's first messages
 # when ../shared/data/real is present) and runs each target for the given time. The corpora grow
 # in build/fuzz/corpus/<target> across runs. Exits non-zero when a target crashed; the crashing
 # input is kept as build/fuzz/crashes/<target>/crash-* (copy it to tests/fuzz/regressions/<target>/
 # once fixed, so that the regular test suite replays it).
-# Environment: FIRE_LIVWO_JOBS (build jobs, default 2), FUZZ_NICE (nice level, default 10).
+# Environment: FIRE_LIVWO_JOBS (build jobs, default 2), FUZZ_NICE (nice level, default 10),
+# FUZZ_BUILD_DIR (the build directory, default build/fuzz).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-if ((${#targets[@]} == 0)); then targets=(pointcloud2 message bag config); fi
-dir="$root/build/fuzz"
+if ((${#targets[@]} == 0)); then targets=(pointcloud2 message bag config sensor_messages); fi
+dir="${FUZZ_BUILD_DIR:-$root/build/fuzz}"
 nice_level="${FUZZ_NICE:-10}"
 jobs="${FIRE_LIVWO_JOBS:-2}"
 ti_bag="$root/../shared/data/real/ti_mmwave_radar_imu/demo_ti_mmwave_rospkg_format.bag"

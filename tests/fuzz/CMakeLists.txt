@@ -22,7 +22,7 @@ target_include_directories(fire_livwo_fuzz_targets SYSTEM PRIVATE ${rosbag_stora
 fire_livwo_target_defaults(fire_livwo_fuzz_targets)
 
 if(FIRE_LIVWO_FUZZ)
-  foreach(target IN ITEMS pointcloud2 message bag config)
+  foreach(target IN ITEMS pointcloud2 message bag config sensor_messages)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE fire_livwo_fuzz_targets)
     fire_livwo_target_defaults(fuzz_${target})
@@ -30,6 +30,10 @@ if(FIRE_LIVWO_FUZZ)
   endforeach()
   add_executable(fuzz_make_seeds make_seeds.cpp)
   target_link_libraries(fuzz_make_seeds PRIVATE fire_livwo::io ${FIRE_LIVWO_ROSBAG_LIBRARIES})
+  if(FIRE_LIVWO_IO_OPENCV)  # JPEG and PNG seeds of the compressed-image decoder
+    target_link_libraries(fuzz_make_seeds PRIVATE opencv_core opencv_imgcodecs)
+    target_compile_definitions(fuzz_make_seeds PRIVATE FIRE_LIVWO_SEEDS_OPENCV=1)
+  endif()
   target_include_directories(fuzz_make_seeds PRIVATE "${PROJECT_SOURCE_DIR}/src/io")
   target_include_directories(fuzz_make_seeds SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
                              "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}")

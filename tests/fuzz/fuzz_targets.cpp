@@ -13,6 +13,7 @@
 
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/io/calibration_io.hpp>
+#include <fire_livwo/io/message_decoders.hpp>
 #include <fire_livwo/io/radar_bag_reader.hpp>
 #include <fire_livwo/io/radar_config_io.hpp>
 #include <fire_livwo/radar/radar_cloud_decoder.hpp>
@@ -144,6 +145,84 @@ void message(const std::uint8_t* data, std::size_t size) {
     default:
       io_detail::deserialize_checked<std_msgs::Float64>(body, n, why);
       break;
+  }
+}
+
+void sensor_messages(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return;
+  const std::uint8_t which = data[0] % 11;
+  const std::uint8_t opt = data[1];
+  const std::uint8_t* body = data + 2;
+  const std::size_t n = size - 2;
+  try {
+    switch (which) {
+      case 0: {  // PointCloud2 → LiDAR, the format from the option bits
+        PointCloudMessage c = decode_pointcloud2(body, n);
+        LidarCloudFormat f;
+        static const char* const kFields[] = {"auto",        "none",      "time",      "t",
+                                              "offset_time", "timestamp", "intensity", "x"};
+        f.time_field = kFields[opt & 7];
+        if (f.time_field != "auto" && f.time_field != "none") {
+          f.time_unit = static_cast<PointTimeUnit>(1 + ((opt >> 3) & 3));
+          f.time_reference =
+              (opt & 0x20) ? PointTimeReference::kAbsolute : PointTimeReference::kRelative;
+        }
+        f.stamp = (opt & 0x40) ? ScanStampReference::kEnd : ScanStampReference::kStart;
+        if (opt & 0x80) {
+          f.intensity_field = "none";
+          f.ring_field = "ring";
+        }
+        c.t = (opt & 1) ? c.header_stamp + 0.5 : c.header_stamp;
+        LidarScan scan;
+        decode_lidar_cloud(c, f, scan);
+        break;
+      }
+      case 1: {
+        LidarScan scan;
+        decode_livox_custom_msg(body, n, scan);
+        break;
+      }
+      case 2: {  // PointCloud v1 → radar, Doppler by index or by name
+        const PointCloudMessage c = decode_pointcloud_v1(body, n);
+        RadarFieldMapping m;
+        m.doppler = (opt & 1) ? "Doppler" : "channel0";
+        if (opt & 2) m.power = "channel2";
+        RadarScan scan;
+        decode_radar_cloud(c, m, scan, "fuzz v1 cloud");
+        break;
+      }
+      case 3:
+      case 4: {
+        ImageDecodeOptions o;
+        o.grey = (opt & 1) != 0;
+        o.mono16_max = (opt & 2) ? 4095.0 : 65535.0;
+        Image img;
+        if (which == 3) {
+          decode_image(body, n, o, img);
+        } else {
+          decode_compressed_image(body, n, o, img);
+        }
+        if (!img.valid()) throw std::logic_error("fuzz: a decoded image is not valid");
+        break;
+      }
+      case 5: {
+        ImuDecodeOptions o;
+        o.acc_unit = (opt & 1) ? AccelerationUnit::kG : AccelerationUnit::kMps2;
+        decode_imu(body, n, o);
+        break;
+      }
+      case 6:
+      case 7:
+      case 8:
+        decode_wheel_twist(body, n, static_cast<WheelMessageType>(which - 6), (opt & 1) != 0);
+        break;
+      default: {
+        const WheelTwist w = decode_wheel_speed(body, n);
+        combine_wheel_pair(w.t, w.v_W.x(), -w.v_W.x(), 0.5);
+        break;
+      }
+    }
+  } catch (const std::invalid_argument&) {
   }
 }
 

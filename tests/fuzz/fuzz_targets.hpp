@@ -19,6 +19,12 @@ void pointcloud2(const std::uint8_t* data, std::size_t size);
 /// message → checked deserialisation → its decoder.
 void message(const std::uint8_t* data, std::size_t size);
 
+/// data[0] picks a decoder of io/message_decoders.hpp (PointCloud2 → LidarScan, Livox
+/// CustomMsg, PointCloud v1 → radar, Image, CompressedImage, Imu, the three wheel twists, a
+/// wheel speed), data[1] its options (time field, unit, scan stamp, grey, ...); the rest is the
+/// serialised message. Only std::invalid_argument is expected.
+void sensor_messages(const std::uint8_t* data, std::size_t size);
+
 /// A whole bag file: the structure check from memory, then (when it passes) BagReader and
 /// RadarBagReader on the file written to `scratch_path`, every message read and decoded.
 void bag(const std::uint8_t* data, std::size_t size, const std::string& scratch_path);

@@ -2,26 +2,36 @@
 // made by the library's own writer (the layout of the simulator's bags), the same bags with bz2
 // and lz4 chunks, and, when the real TI radar + IMU bag is given, its first messages (raw bytes
 // and a small bag of them). Usage: fuzz_make_seeds OUT_DIR [TI_BAG]
-// Writes OUT_DIR/{pointcloud2,message,bag,config}/*. The seeds live in the build directory only:
-// the real bag is never copied into the repository.
+// Writes OUT_DIR/{pointcloud2,message,bag,config,sensor_messages}/*. The seeds live in the build
+// directory only: the real bag is never copied into the repository.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/TwistStamped.h>
+#include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/PointCloud.h>
 #include <std_msgs/Float64.h>
 #include <std_msgs/Header.h>
+#ifdef FIRE_LIVWO_SEEDS_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#endif
 
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/io/calibration_io.hpp>
 
 #include "bag_codec.hpp"
+#include "livox_custom_msg.hpp"
 
 namespace fl = fire_livwo;
 
@@ -146,6 +156,115 @@ void ti_seeds(const std::string& ti_bag, const std::filesystem::path& out) {
   small.close();
 }
 
+/// One field of a hand-made cloud.
+sensor_msgs::PointField field(const char* name, std::uint32_t offset, std::uint8_t type) {
+  sensor_msgs::PointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = type;
+  f.count = 1;
+  return f;
+}
+
+/// x y z (float32) and a time field of `type` at offset 12 (the drivers' layouts), 3 points.
+sensor_msgs::PointCloud2 driver_cloud(const char* time_name, std::uint8_t type, int bytes) {
+  sensor_msgs::PointCloud2 c;
+  c.header.stamp = ros::Time(1700000000, 5000);
+  c.fields = {field("x", 0, 7),
+              field("y", 4, 7),
+              field("z", 8, 7),
+              field(time_name, 12, type),
+              field("intensity", static_cast<std::uint32_t>(12 + bytes), 7),
+              field("ring", static_cast<std::uint32_t>(16 + bytes), 4)};
+  c.height = 1;
+  c.width = 3;
+  c.point_step = static_cast<std::uint32_t>(18 + bytes);
+  c.row_step = c.point_step * 3;
+  c.data.assign(c.row_step, 0);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    std::uint8_t* p = c.data.data() + i * c.point_step;
+    const float xyz[3] = {1.0f + static_cast<float>(i), 2.0f, 0.5f};
+    std::memcpy(p, xyz, 12);
+    if (type == 7) {
+      const float t = 0.01f * static_cast<float>(i);
+      std::memcpy(p + 12, &t, 4);
+    } else if (type == 6) {
+      const std::uint32_t t = 10000000u * i;
+      std::memcpy(p + 12, &t, 4);
+    } else {
+      const double t = 1700000000.0 + 0.01 * i;
+      std::memcpy(p + 12, &t, 8);
+    }
+  }
+  return c;
+}
+
+/// Seeds of the 'sensor_messages' target: [decoder][options][message].
+void sensor_message_seeds(const std::filesystem::path& dir) {
+  auto seed = [&](const std::string& name, int which, int opt, const std::string& bytes) {
+    write_file(dir / (name + ".bin"), std::string(1, static_cast<char>(which)) +
+                                          std::string(1, static_cast<char>(opt)) + bytes);
+  };
+  seed("velodyne", 0, 0, serialise(driver_cloud("time", 7, 4)));
+  seed("ouster", 0, 0, serialise(driver_cloud("t", 6, 4)));
+  seed("hesai", 0, 0x40, serialise(driver_cloud("timestamp", 8, 8)));
+  seed("named_ms", 0, 2 | (1 << 3), serialise(driver_cloud("time", 7, 4)));
+  fl::io_detail::livox::CustomMsg livox;
+  livox.timebase = 1700000000000000000ull;
+  livox.points.resize(3);
+  for (std::uint32_t i = 0; i < 3; ++i) livox.points[i].offset_time = 1000u * i;
+  livox.point_num = 3;
+  seed("livox", 1, 0, serialise(livox));
+  sensor_msgs::PointCloud v1;
+  v1.points.resize(2);
+  v1.channels.resize(3);
+  v1.channels[0].name = "Doppler";
+  v1.channels[1].name = "Range";
+  v1.channels[2].name = "Power";
+  for (auto& ch : v1.channels) ch.values = {0.5f, -0.5f};
+  seed("pointcloud_v1", 2, 3, serialise(v1));
+  for (const char* enc : {"mono8", "rgb8", "bgra8", "mono16", "bayer_rggb8", "bayer_gbrg8"}) {
+    sensor_msgs::Image img;
+    img.encoding = enc;
+    img.width = 4;
+    img.height = 2;
+    const std::string e(enc);
+    const int bpp = e == "rgb8" ? 3 : e == "bgra8" ? 4 : e == "mono16" ? 2 : 1;
+    img.step = static_cast<std::uint32_t>(4 * bpp);
+    img.data.assign(img.step * 2, 0x40);
+    seed(std::string("image_") + enc, 3, 1, serialise(img));
+  }
+#ifdef FIRE_LIVWO_SEEDS_OPENCV
+  for (const char* ext : {".png", ".jpg"}) {
+    sensor_msgs::CompressedImage ci;
+    ci.format = ext + 1;
+    cv::Mat m(6, 8, CV_8UC3, cv::Scalar(10, 200, 90));
+    cv::imencode(ext, m, ci.data);
+    seed(std::string("compressed_") + (ext + 1), 4, 0, serialise(ci));
+  }
+  {
+    sensor_msgs::CompressedImage ci;
+    ci.format = "png";
+    cv::Mat m(4, 4, CV_16UC1, cv::Scalar(1000));
+    cv::imencode(".png", m, ci.data);
+    seed("compressed_png16", 4, 2, serialise(ci));
+  }
+#endif
+  sensor_msgs::Imu imu;
+  imu.linear_acceleration.z = 1.0;
+  seed("imu_g", 5, 1, serialise(imu));
+  nav_msgs::Odometry odom;
+  odom.twist.twist.linear.x = 0.5;
+  seed("odometry", 6, 1, serialise(odom));
+  geometry_msgs::TwistStamped ts;
+  ts.twist.linear.x = 0.7;
+  seed("twist_stamped", 7, 1, serialise(ts));
+  geometry_msgs::TwistWithCovarianceStamped tc;
+  tc.twist.twist.linear.x = 0.3;
+  seed("twist_covariance", 8, 0, serialise(tc));
+  seed("wheel_speed", 9, 0, serialise(ts));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,7 +273,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path out = argv[1];
-  for (const char* t : {"pointcloud2", "message", "bag", "config"})
+  for (const char* t : {"pointcloud2", "message", "bag", "config", "sensor_messages"})
     std::filesystem::create_directories(out / t);
   try {
     // Messages, serialised as in a bag record's data.
@@ -203,6 +322,7 @@ int main(int argc, char** argv) {
     write_compressed((out / "bag" / "imu_lz4.bag").string(), rosbag::compression::LZ4,
                      {fl::SensorKind::kImu});
     if (argc > 2 && std::filesystem::exists(argv[2])) ti_seeds(argv[2], out);
+    sensor_message_seeds(out / "sensor_messages");
 
     // Configs: the radar presets of config/radar (given by the script), and a calibration.
     const std::string calib = (out / "config" / "calibration.yaml").string();

@@ -71,6 +71,11 @@ TEST(FuzzRegressions, Message) {
   RecordProperty("inputs", static_cast<int>(n));
 }
 
+TEST(FuzzRegressions, SensorMessages) {
+  const std::size_t n = replay("sensor_messages", fuzz::sensor_messages);
+  RecordProperty("inputs", static_cast<int>(n));
+}
+
 TEST(FuzzRegressions, Bag) {
   ScratchFile scratch("bag");
   const std::size_t n =
