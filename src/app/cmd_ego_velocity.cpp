@@ -15,6 +15,8 @@
 
 #include <fire_livwo/io/radar_bag_reader.hpp>
 #include <fire_livwo/io/radar_config_io.hpp>
+#include <fire_livwo/io/sensor_bag_config.hpp>
+#include <fire_livwo/io/sensor_bag_reader.hpp>
 #include <fire_livwo/radar/radar_front_end.hpp>
 
 #include "command_registry.hpp"
@@ -34,19 +36,77 @@ std::string csv_number(double v, const char* fmt = "%.6f") {
   return b;
 }
 
-void run_ego_velocity(const EgoVelocityOptions& o) {
-  const RadarConfig cfg = [&] {
+/// The radar clouds of a bag, read with a radar configuration file (RadarBagReader) or a bag
+/// preset (SensorBagReader, its radar only).
+class CloudSource {
+ public:
+  CloudSource(const std::string& bag, const std::string& config) {
     try {
-      return load_radar_config(o.config);
+      if (is_sensor_bag_config(config)) {
+        SensorBagConfig preset = load_sensor_bag_config(config);
+        if (!preset.radar) {
+          throw std::invalid_argument(config + ": the preset has no 'sensors.radar' section");
+        }
+        cfg_ = preset.radar->front_end;
+        preset.imu.reset();  // the tool needs the radar only
+        preset.lidar.reset();
+        preset.camera.reset();
+        preset.wheel.reset();
+        SensorBagReaderOptions options;
+        options.keep_radar_clouds = true;
+        preset_ = std::make_unique<SensorBagReader>(bag, std::move(preset), options);
+        return;
+      }
+      cfg_ = load_radar_config(config);
     } catch (const std::invalid_argument& e) {
       throw CommandError(e.what(), 2);
     } catch (const std::runtime_error& e) {
       throw CommandError(e.what(), 2);
     }
-  }();
-  RadarBagOptions bag_options = cfg.bag;
-  bag_options.imu_topic.clear();  // the tool needs the radar only
-  RadarBagReader reader(o.bag, bag_options);
+    RadarBagOptions bag_options = cfg_.bag;
+    bag_options.imu_topic.clear();  // the tool needs the radar only
+    radar_ = std::make_unique<RadarBagReader>(bag, bag_options);
+  }
+  [[nodiscard]] const RadarConfig& config() const { return cfg_; }
+  /// The next cloud; nullptr at the end.
+  const PointCloudMessage* next() {
+    if (preset_) {
+      Measurement m;
+      while (preset_->next(m)) {
+        if (std::holds_alternative<RadarScan>(m)) return &preset_->last_radar_cloud();
+      }
+      return nullptr;
+    }
+    while (radar_->next(item_)) {
+      if (const auto* cloud = std::get_if<PointCloudMessage>(&item_)) return cloud;
+    }
+    return nullptr;
+  }
+  /// The reader's counts, in RadarBagReport's terms.
+  [[nodiscard]] RadarBagReport report() const {
+    if (radar_) return radar_->report();
+    RadarBagReport r;
+    const SensorBagReport& p = preset_->report();
+    if (const SensorReport* s = p.find("radar")) {
+      r.clouds = s->measurements;
+      r.skipped_no_stamp = s->zero_stamp + s->no_trigger;
+      r.skipped_malformed = s->malformed;
+    }
+    r.triggers = p.triggers;
+    r.problems = p.problems;
+    return r;
+  }
+
+ private:
+  RadarConfig cfg_;
+  std::unique_ptr<RadarBagReader> radar_;
+  std::unique_ptr<SensorBagReader> preset_;
+  RadarBagItem item_;
+};
+
+void run_ego_velocity(const EgoVelocityOptions& o) {
+  CloudSource reader(o.bag, o.config);
+  const RadarConfig& cfg = reader.config();
   RadarFrontEnd front_end(cfg.fields, cfg.filter, cfg.ego_velocity);
 
   std::ofstream csv(o.out);
@@ -58,10 +118,7 @@ void run_ego_velocity(const EgoVelocityOptions& o) {
   RadarFilterCounts counts;
   std::string first_input_problem;
   RadarFrontEndOutput out;
-  RadarBagItem item;
-  while (reader.next(item)) {
-    const auto* cloud = std::get_if<PointCloudMessage>(&item);
-    if (cloud == nullptr) continue;
+  while (const PointCloudMessage* cloud = reader.next()) {
     const std::string what = "topic '" + cfg.bag.radar_topic + "' record time " +
                              csv_number(cloud->record_time, "%.6f") + " s";
     const auto t0 = std::chrono::steady_clock::now();
@@ -94,7 +151,7 @@ void run_ego_velocity(const EgoVelocityOptions& o) {
   csv.flush();
   if (!csv) throw CommandError("cannot write --out " + o.out);
 
-  const RadarBagReport& rep = reader.report();
+  const RadarBagReport rep = reader.report();
   std::printf("scans           %zu (usable %zu: moving %zu, zero velocity %zu; rejected %zu)\n",
               scans, usable, moving, zero, scans - usable);
   if (moving > 0) {
@@ -127,7 +184,8 @@ void add_ego_velocity(CLI::App& sub) {
   sub.add_option("--bag", o->bag, "ROS1 bag holding the radar's sensor_msgs/PointCloud2")
       ->required();
   sub.add_option("--config", o->config,
-                 "radar YAML: topics, field mapping, filter, estimator (docs/radar.md)")
+                 "radar YAML: topics, field mapping, filter, estimator (docs/radar.md), or a bag "
+                 "preset with a radar section (config/presets/*.yaml, docs/bags.md)")
       ->required();
   sub.add_option("--out", o->out,
                  "CSV: t, v_x, v_y, v_z (radar frame, m/s), their sigma, inliers, points, "

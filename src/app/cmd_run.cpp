@@ -207,7 +207,10 @@ void run(const RunOptions& o, bool figures) {
     sensors.radar = sensors.radar || uses_radar(mode);
     sensors.camera = sensors.camera || uses_camera(mode);
   }
-  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config);
+  if (!o.config.empty() && !o.radar_config.empty()) {
+    throw CommandError("give either --config PRESET.yaml or --radar-config FILE.yaml, not both", 2);
+  }
+  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config, o.config);
   if (modes.size() == 1) {
     run_one(modes.front(), o, source, figures);
   } else {
@@ -221,7 +224,8 @@ void add_run(CLI::App& sub) {
                  "built-in scenario (mine, corridor, smoke, room) or a scenario YAML file, "
                  "simulated in-process");
   sub.add_option("--bag", o->bag,
-                 "bag written by `fire_livwo sim` (ground truth read from its folder)");
+                 "bag written by `fire_livwo sim` (ground truth read from its folder), or any "
+                 "robot's bag with --config PRESET.yaml");
   sub.add_option("--calib", o->calib,
                  "calibration YAML (default: calibration.yaml beside the bag)");
   auto* mode =
@@ -238,6 +242,9 @@ void add_run(CLI::App& sub) {
   sub.add_option("--radar-config", o->radar_config,
                  "with --mode rio: read --bag as a driver's radar + IMU bag with this front-end "
                  "file (topics, fields, filter, extrinsic, IMU noise; docs/radar.md)");
+  sub.add_option("--config", o->config,
+                 "read --bag as this preset says (topics, message types, field layouts, clocks; "
+                 "config/presets/*.yaml, docs/bags.md)");
   sub.add_option("--out", o->out, "output folder")->required();
   sub.add_option("--max-time", o->max_time_s, "stop after this much data [s]")
       ->check(CLI::PositiveNumber);

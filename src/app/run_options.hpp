@@ -21,6 +21,7 @@ struct RunOptions {
   std::string bag;           ///< bag written by `fire_livwo sim`
   std::string calib;         ///< calibration.yaml (default: beside the bag)
   std::string radar_config;  ///< a driver radar + IMU bag's front-end file (topics, fields, ...)
+  std::string config;        ///< a bag preset (config/presets/*.yaml: topics, layouts, clocks)
   std::string mode = "lio";  ///< one mode ...
   std::string modes;         ///< ... or a comma-separated list run on one stream (`--modes`)
   bool all_modes = false;    ///< every available mode (`--all-modes`)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <variant>
@@ -12,6 +13,7 @@
 
 #include <fire_livwo/io/calibration_io.hpp>
 #include <fire_livwo/io/csv_io.hpp>
+#include <fire_livwo/io/sensor_bag_config.hpp>
 #include <fire_livwo/io/tum_io.hpp>
 #include <fire_livwo/sim/scenario.hpp>
 
@@ -48,9 +50,26 @@ Eigen::Vector3d GroundTruth::velocity_at(double t) const {
   return (b->p_G_I - a->p_G_I) / (2.0 * kH);
 }
 
+void RunSource::update_preset_radar_report() {
+  const SensorBagReport& r = sensor_bag_->report();
+  const SensorReport* radar = r.find("radar");
+  if (radar == nullptr) return;
+  preset_radar_report_.clouds = radar->measurements;
+  preset_radar_report_.triggers = r.triggers;
+  preset_radar_report_.skipped_no_stamp = radar->zero_stamp + radar->no_trigger;
+  preset_radar_report_.skipped_malformed = radar->malformed;
+}
+
 bool RunSource::next(Measurement& m) {
   if (sim_) return sim_->next(m);
   if (bag_) return bag_->next(m);
+  if (sensor_bag_) {
+    const bool more = sensor_bag_->next(m);
+    if (!more || m.index() == static_cast<std::size_t>(SensorKind::kRadar)) {
+      update_preset_radar_report();
+    }
+    return more;
+  }
   RadarBagItem item;
   while (radar_bag_->next(item)) {
     if (auto* imu = std::get_if<ImuSample>(&item)) {
@@ -79,12 +98,79 @@ double RunSource::progress(double data_t) const {
                                                        : std::numeric_limits<double>::quiet_NaN();
 }
 
+namespace {
+/// Ground truth beside a bag (ground_truth.tum, control_points.csv), when there.
+void read_truth_beside(const fs::path& bag_path, RunSource& src) {
+  const fs::path gt_file = bag_path.parent_path() / "ground_truth.tum";
+  const fs::path cp_file = bag_path.parent_path() / "control_points.csv";
+  if (fs::is_regular_file(gt_file)) {
+    src.truth.poses = read_tum(gt_file.string());
+    if (fs::is_regular_file(cp_file)) {
+      src.truth.control_points = read_control_points(cp_file.string());
+    }
+    if (!src.truth.poses.empty()) src.duration_s = src.truth.poses.back().t;
+  }
+}
+}  // namespace
+
+void RunSource::open_preset(RunSource& src, const std::string& bag, const std::string& calib,
+                            const std::string& preset) {
+  const fs::path bag_path(bag);
+  if (!fs::is_regular_file(bag_path)) throw CommandError("--bag " + bag + " does not exist", 2);
+  SensorBagConfig cfg;
+  try {
+    cfg = load_sensor_bag_config(preset);
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("--config: ") + e.what(), 2);
+  }
+  fs::path calib_path;
+  if (!calib.empty()) {
+    calib_path = calib;
+  } else if (cfg.calibration == "beside_bag") {
+    calib_path = bag_path.parent_path() / "calibration.yaml";
+  } else if (!cfg.calibration.empty()) {
+    calib_path = fs::path(preset).parent_path() / cfg.calibration;
+  }
+  if (!calib_path.empty()) {
+    if (!fs::is_regular_file(calib_path)) {
+      throw CommandError(
+          "calibration " + calib_path.string() + " does not exist (give --calib FILE.yaml)", 2);
+    }
+    src.calibration = load_calibration(calib_path.string());
+  }
+  if (cfg.imu && cfg.imu->noise) src.calibration.imu = *cfg.imu->noise;
+  if (cfg.radar) {
+    RadarConfig rc = cfg.radar->front_end;
+    if (rc.has_extrinsic) src.calibration.T_I_R = rc.T_I_R;
+    rc.imu = src.calibration.imu;
+    if (cfg.radar->odometry_from_preset) src.radar_config = rc;
+  }
+  try {
+    src.sensor_bag_ = std::make_unique<SensorBagReader>(bag_path.string(), cfg);
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("--bag: ") + e.what(), 2);
+  }
+  for (const SensorReport& s : src.sensor_bag_->report().sensors) {
+    if (!s.available) {
+      std::fprintf(stderr, "warning: %s: sensor '%s' unavailable: topic %s is not in the bag\n",
+                   preset.c_str(), s.sensor.c_str(), s.topic.c_str());
+    }
+  }
+  src.description = "bag " + bag_path.string() + " (preset " + preset + ")";
+  read_truth_beside(bag_path, src);
+}
+
 RunSource RunSource::open(const std::string& scenario, const std::string& bag,
                           const std::string& calib, SimulatedSensors sensors,
-                          const std::string& radar_config) {
+                          const std::string& radar_config, const std::string& preset) {
   RunSource src;
   src.duration_s = std::numeric_limits<double>::quiet_NaN();
-  if (!scenario.empty()) {
+  if (!scenario.empty() && !preset.empty()) {
+    throw CommandError("--config reads a bag: give --bag, not --scenario", 2);
+  }
+  if (!preset.empty()) {
+    open_preset(src, bag, calib, preset);
+  } else if (!scenario.empty()) {
     Scenario sc;
     try {
       sc = resolve_scenario(scenario);
@@ -148,15 +234,7 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
     src.calibration = load_calibration(calib_path.string());
     src.bag_ = std::make_unique<BagReader>(bag_path.string());
     src.description = "bag " + bag_path.string();
-    const fs::path gt_file = bag_path.parent_path() / "ground_truth.tum";
-    const fs::path cp_file = bag_path.parent_path() / "control_points.csv";
-    if (fs::is_regular_file(gt_file)) {
-      src.truth.poses = read_tum(gt_file.string());
-      if (fs::is_regular_file(cp_file)) {
-        src.truth.control_points = read_control_points(cp_file.string());
-      }
-      if (!src.truth.poses.empty()) src.duration_s = src.truth.poses.back().t;
-    }
+    read_truth_beside(bag_path, src);
   }
   src.truth.finish();
   return src;

@@ -12,6 +12,7 @@
 #include <fire_livwo/io/bag_io.hpp>
 #include <fire_livwo/io/radar_bag_reader.hpp>
 #include <fire_livwo/io/radar_config_io.hpp>
+#include <fire_livwo/io/sensor_bag_reader.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 #include <fire_livwo/sim/simulator.hpp>
@@ -46,12 +47,14 @@ class RunSource {
   /// Opens a scenario (built-in name or YAML file) or a bag: written by `fire_livwo sim` (with
   /// `calib` or the calibration.yaml beside it), or — with `radar_config` — a driver's radar +
   /// IMU bag read as that file says (topics, field mapping, trigger stamps; the extrinsic and
-  /// the IMU noise from its `extrinsic` and `imu` sections). A simulated scenario runs the
-  /// sensors the odometry reads: IMU + LiDAR and those in `sensors`. Throws CommandError naming
-  /// the option and the value.
+  /// the IMU noise from its `extrinsic` and `imu` sections), or — with `preset` — any bag read
+  /// as the preset says (SensorBagReader; the calibration from `calib`, else the preset's
+  /// `calibration`, then the radar's `extrinsic` and the IMU's `noise` from the preset). A
+  /// simulated scenario runs the sensors the odometry reads: IMU + LiDAR and those in
+  /// `sensors`. Throws CommandError naming the option and the value.
   static RunSource open(const std::string& scenario, const std::string& bag,
                         const std::string& calib, SimulatedSensors sensors = {},
-                        const std::string& radar_config = "");
+                        const std::string& radar_config = "", const std::string& preset = "");
 
   /// The next measurement in time order; false at the end. A driver radar cloud that does not
   /// decode is skipped, counted and its first problem kept (radar_problems()).
@@ -70,9 +73,15 @@ class RunSource {
 
   /// Driver radar clouds skipped because they did not decode.
   std::size_t radar_clouds_rejected() const { return radar_rejected_; }
-  /// The driver radar bag's counts (nullptr for other sources).
+  /// The driver radar bag's counts (nullptr for other sources; for a preset with a radar, the
+  /// radar's counts of the SensorBagReader).
   const RadarBagReport* radar_bag_report() const {
-    return radar_bag_ ? &radar_bag_->report() : nullptr;
+    if (radar_bag_) return &radar_bag_->report();
+    return sensor_bag_ && sensor_bag_->report().find("radar") ? &preset_radar_report_ : nullptr;
+  }
+  /// The preset reader's report (nullptr for other sources).
+  const SensorBagReport* sensor_bag_report() const {
+    return sensor_bag_ ? &sensor_bag_->report() : nullptr;
   }
   /// The first decode problem of a driver radar cloud ("" when none).
   const std::string& radar_problem() const { return radar_problem_; }
@@ -81,6 +90,11 @@ class RunSource {
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<BagReader> bag_;
   std::unique_ptr<RadarBagReader> radar_bag_;
+  std::unique_ptr<SensorBagReader> sensor_bag_;
+  RadarBagReport preset_radar_report_;  // the radar's counts of sensor_bag_, as radar_bag_'s
+  void update_preset_radar_report();
+  static void open_preset(RunSource& src, const std::string& bag, const std::string& calib,
+                          const std::string& preset);
   std::size_t radar_rejected_ = 0;
   std::string radar_problem_;
 };

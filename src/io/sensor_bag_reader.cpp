@@ -477,9 +477,12 @@ bool SensorBagReader::Impl::release(Measurement& m) {
     const long long key = std::get<0>(node.key());
     if (key < last_emitted_ns) {
       ++s.out_of_window;
-      problem(s.topic, std::numeric_limits<double>::quiet_NaN(),
-              "stamp " + format_double(stamp_of(p.m)) + " s is more than " +
-                  format_double(cfg.reorder_window_s) + " s out of order: dropped");
+      if (report.problems.size() < kMaxProblems) {
+        report.problems.push_back("topic '" + escape_bytes(s.topic) + "' stamp " +
+                                  format_double(stamp_of(p.m)) + " s: more than " +
+                                  format_double(cfg.reorder_window_s) +
+                                  " s out of order (reorder_window_s): dropped");
+      }
       continue;
     }
     last_emitted_ns = key;
