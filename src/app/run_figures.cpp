@@ -200,7 +200,7 @@ void draw_axes(cv::Mat& img, const PlotAxes& a, const std::string& x_label,
                const std::string& y_label, bool x_ticks_labelled = true, bool y_ticks = true) {
   const cv::Rect r = area_of(a);
   // x ticks
-  const int max_x_ticks = std::max(3, a.width / 110);
+  const int max_x_ticks = std::max(3, a.width / 80);
   const double xs = nice_step(a.x_max - a.x_min, max_x_ticks);
   for (double v = std::ceil(a.x_min / xs) * xs; v <= a.x_max + 1e-9 * xs; v += xs) {
     const int px = to_px(a.px_x(v));
@@ -461,7 +461,8 @@ TrajectoryFigure draw_trajectories(const std::string& path, const std::vector<Fi
     r_y = {x2, kTop + h2 + kGap, w2, h2};
   }
   fig.top_view = equal_axes(r_top, rx, ry);
-  const Range tr = rt.padded(0.0, 0.5);
+  Range tr = rt.padded(0.0, 0.5);
+  if (tr.lo > 0.0 && tr.lo < 0.05 * (tr.hi - tr.lo)) tr.lo = 0.0;  // time from 0 when it nearly is
   Range xr = rx, yr = ry;
   fig.x_t = make_axes(r_x, tr, xr.padded(0.05, 0.5));
   fig.y_t = make_axes(r_y, tr, yr.padded(0.05, 0.5));
