@@ -57,7 +57,11 @@ std::vector<std::string> requested_modes(const RunOptions& o) {
 
 bool uses_full_system(const std::string& mode) {
 #ifdef FIRE_LIVWO_HAVE_LIV
-  return mode == "full" || mode == "livrw" || mode == "all";
+  // `full` stays LiwOdometry under the adaptive policy until FullOdometry switches soundly: on
+  // the wheel corridor clip the radar's information (prepared while the radar is off) entered
+  // the detector and hid D_G, and on `smoke` the camera channel (D_V never set: O_V ≥ 0.42) made
+  // it fail as LIV does (× at s = 13.6 m).
+  return mode == "livrw" || mode == "all";
 #else
   (void)mode;
   return false;

@@ -52,8 +52,8 @@ const std::vector<std::string>& available_modes();
 std::vector<std::string> requested_modes(const RunOptions& o);
 
 /// True when the mode runs the full system (FullOdometry: every channel, weights from the mode
-/// policy): `full` (adaptive), `livrw` and `all` — with the vision module; without it `full` is
-/// LIO + wheel (LiwOdometry).
+/// policy): `livrw` and `all`, with the vision module. `full` (adaptive) is LIO + wheel
+/// (LiwOdometry) under the policy for now (run_options.cpp says why).
 bool uses_full_system(const std::string& mode);
 /// True when the mode reads the wheel encoders.
 bool uses_wheel(const std::string& mode);

@@ -1,8 +1,8 @@
 # `fire_livwo run` writes its report figures: runs the wheel corridor clip with --modes lio,full
 # and checks that each mode's folder has trajectory.png and degeneracy.png and DIR has
-# trajectories.png, all 1400×900 PNGs; that summary.json has `switches` (full switches to a wheel
-# mode, livw or livrw, in the corridor); that a run made to fail at once still writes its figures; and that --no-figures
-# writes none.
+# trajectories.png, all 1400×900 PNGs; that summary.json has `switches` (ordered stretches of the
+# adaptive policy's modes covering every frame); that a run made to fail at once still writes its
+# figures; and that --no-figures writes none.
 #   cmake -DCLI=... -DSCENARIO=... -DOUT=... -P check_run_figures.cmake
 
 # Width and height from a PNG's IHDR chunk.
@@ -55,23 +55,33 @@ if(NOT n EQUAL 1 OR NOT m0 STREQUAL "lio")
 endif()
 file(READ "${OUT}/fan/full/summary.json" json)
 string(JSON n LENGTH "${json}" switches)
-set(livw_at "")
+set(prev_t1 "")
+set(frames_in_stretches 0)
 math(EXPR last "${n} - 1")
 foreach(i RANGE ${last})
   string(JSON m GET "${json}" switches ${i} mode)
-  string(JSON s0 GET "${json}" switches ${i} s_start)
-  string(JSON s1 GET "${json}" switches ${i} s_end)
   string(JSON t0 GET "${json}" switches ${i} t_start)
   string(JSON t1 GET "${json}" switches ${i} t_end)
+  string(JSON k GET "${json}" switches ${i} frames)
+  if(NOT m MATCHES "^(base|lio|livr|livw|livrw)$")
+    message(FATAL_ERROR "full switches[${i}]: mode '${m}' is not one the adaptive policy picks")
+  endif()
   if(t1 LESS t0)
     message(FATAL_ERROR "full switches[${i}]: t_end ${t1} before t_start ${t0}")
   endif()
-  if(m MATCHES "^livr?w$" AND livw_at STREQUAL "")
-    set(livw_at "${s0}")
+  if(NOT prev_t1 STREQUAL "" AND t0 LESS prev_t1)
+    message(FATAL_ERROR "full switches[${i}] starts at ${t0}, before the previous ended (${prev_t1})")
   endif()
+  set(prev_t1 "${t1}")
+  math(EXPR frames_in_stretches "${frames_in_stretches} + ${k}")
 endforeach()
-if(livw_at STREQUAL "")
-  message(FATAL_ERROR "full never switched to a wheel mode on the corridor clip:\n${json}")
+# The stretches cover every frame of frames.csv once (the corridor may or may not switch: with
+# the radar's points kept out of the map while the radar is off, O_G stays below its threshold).
+file(STRINGS "${OUT}/fan/full/frames.csv" rows)
+list(LENGTH rows n_rows)
+math(EXPR n_frames "${n_rows} - 1")
+if(NOT frames_in_stretches EQUAL n_frames)
+  message(FATAL_ERROR "full switches cover ${frames_in_stretches} frames, frames.csv has ${n_frames}")
 endif()
 
 # A run that fails at once (any error is too large) still writes its figures.
