@@ -230,13 +230,15 @@ void add_run(CLI::App& sub) {
                  "calibration YAML (default: calibration.yaml beside the bag)");
   auto* mode =
       sub.add_option("--mode", o->mode,
-                     "fusion mode: lio, livw (LiDAR + wheel), livr (LiDAR + radar), rio (radar + "
-                     "IMU), full (wheel on while D_G = 1)");
+                     "fusion mode: lio, base (LiDAR + camera), livw (LiDAR + wheel), livr (LiDAR + "
+                     "radar), livrw, rio (radar + IMU), all (every channel), full (adaptive: the "
+                     "wheel on while D_G = 1)");
   auto* modes = sub.add_option("--modes", o->modes,
                                "several modes, comma-separated, on one stream (simulated or read "
                                "once): DIR/<mode>/ each and the table DIR/modes.md, modes.csv");
   auto* all = sub.add_flag("--all-modes", o->all_modes,
-                           "every available mode (full, lio, livw, livr, rio), as --modes");
+                           "every available mode (full, base, lio, livw, livr, livrw, rio, all; "
+                           "without the vision module full, lio, livw, livr, rio), as --modes");
   mode->excludes(modes)->excludes(all);
   modes->excludes(all);
   sub.add_option("--radar-config", o->radar_config,

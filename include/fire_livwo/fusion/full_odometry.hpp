@@ -36,14 +36,13 @@ struct FullRig {
 };
 
 /// The full system; see the file comment. Not thread-safe.
-class FullOdometry
-    : public Odometry<FullState, LidarChannel<FullState>, RadarPointChannel<FullState>,
-                      DopplerChannel<FullState>, WheelChannel<FullState>,
-                      CameraChannel<FullState>> {
+class FullOdometry : public Odometry<FullState, LidarChannel<FullState>,
+                                     RadarPointChannel<FullState>, DopplerChannel<FullState>,
+                                     WheelChannel<FullState>, CameraChannel<FullState>> {
  public:
-  using Base = Odometry<FullState, LidarChannel<FullState>, RadarPointChannel<FullState>,
-                        DopplerChannel<FullState>, WheelChannel<FullState>,
-                        CameraChannel<FullState>>;
+  using Base =
+      Odometry<FullState, LidarChannel<FullState>, RadarPointChannel<FullState>,
+               DopplerChannel<FullState>, WheelChannel<FullState>, CameraChannel<FullState>>;
 
   /// @param config  validated here (throws std::invalid_argument naming the key and value);
   ///                config.policy.mode selects adaptive (`full`) or a fixed mode
