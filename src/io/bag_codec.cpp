@@ -560,18 +560,22 @@ bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why) {
 }
 
 PointCloudMessage to_point_cloud_message(const sensor_msgs::PointCloud2& c) {
+  return to_point_cloud_message(sensor_msgs::PointCloud2(c));
+}
+
+PointCloudMessage to_point_cloud_message(sensor_msgs::PointCloud2&& c) {
   PointCloudMessage m;
   m.header_stamp = to_seconds(c.header.stamp);
   m.t = m.header_stamp;
-  m.frame_id = c.header.frame_id;
+  m.frame_id = std::move(c.header.frame_id);
   m.height = c.height;
   m.width = c.width;
   m.point_step = c.point_step;
   m.row_step = c.row_step;
   m.is_bigendian = c.is_bigendian != 0;
   m.fields.reserve(c.fields.size());
-  for (const auto& f : c.fields) m.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  m.data = c.data;
+  for (auto& f : c.fields) m.fields.push_back({std::move(f.name), f.offset, f.datatype, f.count});
+  m.data = std::move(c.data);
   return m;
 }
 

@@ -74,6 +74,8 @@ bool decode_radar(const sensor_msgs::PointCloud2& c, RadarScan& scan, std::strin
 bool decode_image(const sensor_msgs::Image& msg, Image& img, std::string& why);
 /// A cloud with every field kept, as the driver published it (stamps t = header_stamp).
 PointCloudMessage to_point_cloud_message(const sensor_msgs::PointCloud2& c);
+/// The same, taking the message's buffers instead of copying them.
+PointCloudMessage to_point_cloud_message(sensor_msgs::PointCloud2&& c);
 /// Wheel twist of a nav_msgs/Odometry (twist.covariance[35] < 0: no yaw rate).
 WheelTwist decode_wheel(const nav_msgs::Odometry& msg);
 

@@ -31,6 +31,7 @@
 
 #include <fire_livwo/core/detail/escape.hpp>
 
+#include "bag_codec.hpp"
 #include "bag_structure.hpp"
 #include "livox_custom_msg.hpp"
 #include "text_util.hpp"
@@ -91,12 +92,6 @@ Msg deserialize(const std::uint8_t* data, std::size_t size, const std::string& w
     fail(what, std::string("cannot be decoded as ") + type + ": " + e.what());
   }
   return msg;
-}
-
-double seconds_of(const ros::Time& t) {
-  return static_cast<double>(static_cast<long long>(t.sec) * 1000000000LL +
-                             static_cast<long long>(t.nsec)) /
-         1e9;
 }
 
 // ---- LiDAR --------------------------------------------------------------------------------
@@ -331,7 +326,7 @@ WheelTwist twist_of(const std_msgs::Header& h, const geometry_msgs::Twist& t, bo
                     const std::string& what) {
   check_twist(t, what);
   WheelTwist w;
-  w.t = seconds_of(h.stamp);
+  w.t = io_detail::to_seconds(h.stamp);
   w.v_W = Eigen::Vector3d(t.linear.x, t.linear.y, t.linear.z);
   if (yaw_rate) w.yaw_rate = t.angular.z;
   return w;
@@ -439,8 +434,8 @@ void decode_livox_custom_msg(const std::uint8_t* data, std::size_t size, LidarSc
     fail(what, "point_num " + std::to_string(msg.point_num) + " but " +
                    std::to_string(msg.points.size()) + " points");
   }
-  scan.t =
-      msg.timebase != 0 ? static_cast<double>(msg.timebase) / 1e9 : seconds_of(msg.header.stamp);
+  scan.t = msg.timebase != 0 ? static_cast<double>(msg.timebase) / 1e9
+                             : io_detail::to_seconds(msg.header.stamp);
   scan.points.clear();
   scan.points.reserve(msg.points.size());
   for (const auto& p : msg.points) {
@@ -457,20 +452,7 @@ void decode_livox_custom_msg(const std::uint8_t* data, std::size_t size, LidarSc
 
 PointCloudMessage decode_pointcloud2(const std::uint8_t* data, std::size_t size,
                                      const std::string& what) {
-  auto c = deserialize<sensor_msgs::PointCloud2>(data, size, what);
-  PointCloudMessage m;
-  m.header_stamp = seconds_of(c.header.stamp);
-  m.t = m.header_stamp;
-  m.frame_id = std::move(c.header.frame_id);
-  m.height = c.height;
-  m.width = c.width;
-  m.point_step = c.point_step;
-  m.row_step = c.row_step;
-  m.is_bigendian = c.is_bigendian != 0;
-  m.fields.reserve(c.fields.size());
-  for (auto& f : c.fields) m.fields.push_back({std::move(f.name), f.offset, f.datatype, f.count});
-  m.data = std::move(c.data);
-  return m;
+  return io_detail::to_point_cloud_message(deserialize<sensor_msgs::PointCloud2>(data, size, what));
 }
 
 PointCloudMessage decode_pointcloud_v1(const std::uint8_t* data, std::size_t size,
@@ -491,7 +473,7 @@ PointCloudMessage decode_pointcloud_v1(const std::uint8_t* data, std::size_t siz
     }
   }
   PointCloudMessage m;
-  m.header_stamp = seconds_of(c.header.stamp);
+  m.header_stamp = io_detail::to_seconds(c.header.stamp);
   m.t = m.header_stamp;
   m.frame_id = std::move(c.header.frame_id);
   const std::size_t step = 12 + 4 * c.channels.size();
@@ -584,7 +566,7 @@ void decode_image(const std::uint8_t* data, std::size_t size, const ImageDecodeO
   if (kind == Kind::kMono16 && !(options.mono16_max > 0.0)) {
     fail(what, "mono16_max " + format_double(options.mono16_max) + " must be > 0");
   }
-  img.t = seconds_of(msg.header.stamp);
+  img.t = io_detail::to_seconds(msg.header.stamp);
   img.exposure_s = 0.0;
   img.width = static_cast<int>(msg.width);
   img.height = static_cast<int>(msg.height);
@@ -686,7 +668,7 @@ void decode_compressed_image(const std::uint8_t* data, std::size_t size,
   } else if (m.channels() != 1 && m.channels() != 3) {
     fail(what, "decoded image has " + std::to_string(m.channels()) + " channels");
   }
-  img.t = seconds_of(msg.header.stamp);
+  img.t = io_detail::to_seconds(msg.header.stamp);
   img.exposure_s = 0.0;
   from_mat(m, img);
   finish_colour(options, img);
@@ -704,7 +686,7 @@ ImuSample decode_imu(const std::uint8_t* data, std::size_t size, const ImuDecode
                      const std::string& what) {
   const auto msg = deserialize<sensor_msgs::Imu>(data, size, what);
   ImuSample x;
-  x.t = seconds_of(msg.header.stamp);
+  x.t = io_detail::to_seconds(msg.header.stamp);
   x.gyro = Eigen::Vector3d(msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z);
   x.acc = Eigen::Vector3d(msg.linear_acceleration.x, msg.linear_acceleration.y,
                           msg.linear_acceleration.z);
@@ -760,7 +742,7 @@ WheelTwist combine_wheel_pair(double t, double v_left_mps, double v_right_mps,
 // ---- other --------------------------------------------------------------------------------
 
 double decode_header_stamp(const std::uint8_t* data, std::size_t size, const std::string& what) {
-  return seconds_of(deserialize<std_msgs::Header>(data, size, what).stamp);
+  return io_detail::to_seconds(deserialize<std_msgs::Header>(data, size, what).stamp);
 }
 
 double decode_float64(const std::uint8_t* data, std::size_t size, const std::string& what) {
