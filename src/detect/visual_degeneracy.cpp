@@ -36,6 +36,14 @@ void VisualDegeneracyConfig::validate() const {
                   "min_airlight", min_airlight, "must be in (0, 1) (fraction of full scale)");
   detail::require(std::isfinite(min_contrast) && min_contrast >= 0.0 && min_contrast < 1.0, kOwner,
                   "min_contrast", min_contrast, "must be in [0, 1) (fraction of full scale)");
+  detail::require(std::isfinite(airlight_window_fraction) && airlight_window_fraction >= 0.0 &&
+                      airlight_window_fraction <= 1.0,
+                  kOwner, "airlight_window_fraction", airlight_window_fraction,
+                  "must be in [0, 1] (0: one global airlight)");
+  detail::require(std::isfinite(local_airlight_floor) && local_airlight_floor > 0.0 &&
+                      local_airlight_floor <= 1.0,
+                  kOwner, "local_airlight_floor", local_airlight_floor,
+                  "must be in (0, 1] (fraction of the global airlight)");
   detail::require(std::isfinite(max_saturated_fraction) && max_saturated_fraction > 0.0 &&
                       max_saturated_fraction <= 1.0,
                   kOwner, "max_saturated_fraction", max_saturated_fraction, "must be in (0, 1]");
@@ -239,6 +247,53 @@ double mean_transmittance(const std::vector<cv::Mat>& planes, const cv::Mat& dar
   return 1.0 - sum / static_cast<double>(count);
 }
 
+// 1 − mean over U of ω·min(d/A_loc, 1) with a spatially varying airlight (lamp-lit smoke: the
+// light sources ride on the robot, so the veil is brightest near the lamp's axis and darker
+// towards the image edges; a single A makes the darker veil read as transmittance ≈ 1 − ω·0.5).
+// d = dark(I/A) with the global A (≤ 1 at the airlight pixel), sampled on U; A_loc is the
+// largest d within a square window of `window` px (max filter on the grid), floored at
+// `floor_fraction` of the global airlight so that a clear but dark region (small d everywhere)
+// keeps its high transmittance. With a smooth A_loc, dark(I/A_loc) ≈ dark(I)/A_loc.
+double mean_transmittance_local(const std::vector<cv::Mat>& planes, const std::array<double, 3>& A,
+                                double floor, double omega, const cv::Mat& kernel, int stride,
+                                int window, double floor_fraction, Workspace& ws,
+                                std::size_t& count) {
+  cv::Mat& n = ws.n;
+  bool first = true;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    if (A[k] < floor) continue;
+    planes[k].convertTo(first ? n : ws.scaled, CV_32F, 1.0 / A[k]);
+    if (!first) cv::min(n, ws.scaled, n);
+    first = false;
+  }
+  cv::min(n, 1.0, n);
+  cv::erode(n, n, kernel);
+  const int r0 = stride / 2 < n.rows ? stride / 2 : 0;
+  const int c0 = stride / 2 < n.cols ? stride / 2 : 0;
+  const int grid_rows = (n.rows - r0 + stride - 1) / stride;
+  const int grid_cols = (n.cols - c0 + stride - 1) / stride;
+  cv::Mat d(grid_rows, grid_cols, CV_32F);
+  for (int r = 0; r < grid_rows; ++r) {
+    const float* src = n.ptr<float>(r0 + r * stride);
+    float* dst = d.ptr<float>(r);
+    for (int c = 0; c < grid_cols; ++c) dst[c] = src[c0 + c * stride];
+  }
+  const int w = std::max(1, (window / stride) | 1);
+  cv::Mat a_loc;
+  cv::dilate(d, a_loc, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(w, w)));
+  cv::max(a_loc, floor_fraction, a_loc);
+  double sum = 0.0;
+  for (int r = 0; r < grid_rows; ++r) {
+    const float* dr = d.ptr<float>(r);
+    const float* ar = a_loc.ptr<float>(r);
+    for (int c = 0; c < grid_cols; ++c) {
+      sum += std::clamp(omega * static_cast<double>(dr[c]) / static_cast<double>(ar[c]), 0.0, 1.0);
+    }
+  }
+  count = static_cast<std::size_t>(grid_rows) * static_cast<std::size_t>(grid_cols);
+  return 1.0 - sum / static_cast<double>(count);
+}
+
 // The detector on a CV_8U or CV_32F image (full scale 255 or 1), colour = 1 or 3 channels used.
 template <typename T>
 VisualDegeneracyResult run(const cv::Mat& src, int colour, double full_scale, double to_input,
@@ -291,9 +346,17 @@ VisualDegeneracyResult run(const cv::Mat& src, int colour, double full_scale, do
     return r;
   }
 
-  r.observability = mean_transmittance<T>(planes, dark, A, floor, config.omega, kernel,
-                                          config.sample_stride, ws, r.samples);  // eq. (15)
-  r.degenerate = r.observability <= config.threshold;                            // eq. (17)
+  if (config.airlight_window_fraction > 0.0) {
+    const int window = static_cast<int>(
+        std::lround(config.airlight_window_fraction * std::min(src.rows, src.cols)));
+    r.observability =
+        mean_transmittance_local(planes, A, floor, config.omega, kernel, config.sample_stride,
+                                 window, config.local_airlight_floor, ws, r.samples);
+  } else {
+    r.observability = mean_transmittance<T>(planes, dark, A, floor, config.omega, kernel,
+                                            config.sample_stride, ws, r.samples);  // eq. (15)
+  }
+  r.degenerate = r.observability <= config.threshold;  // eq. (17)
   r.valid = true;
   return r;
 }

@@ -122,6 +122,23 @@ SmokeZone parse_smoke_zone(YamlMap s) {
   return z;
 }
 
+SensorFault parse_fault(YamlMap s) {
+  SensorFault f;
+  f.sensor = s.choice<FaultSensor>("sensor", {{"lidar", FaultSensor::kLidar},
+                                              {"radar", FaultSensor::kRadar},
+                                              {"camera", FaultSensor::kCamera},
+                                              {"wheel", FaultSensor::kWheel}});
+  f.kind = s.choice<FaultKind>(
+      "kind", {{"dropout", FaultKind::kDropout}, {"blackout", FaultKind::kBlackout}});
+  f.start_s = s.number("start_s", Range{0.0, 1e6});
+  f.end_s = s.number("end_s", Range{0.0, 1e6});
+  s.finish();
+  if (!(f.end_s > f.start_s)) {
+    s.fail(s.key_path("end_s"), std::to_string(f.end_s), "must be greater than start_s");
+  }
+  return f;
+}
+
 SlipZone parse_slip_zone(YamlMap s) {
   SlipZone z;
   z.start_m = s.number("start_m", Range{0.0, 1e5});
@@ -350,6 +367,7 @@ Scenario parse_scenario_yaml(const std::string& yaml_text, const std::string& so
     sc.sections.push_back(parse_section(s, sc.sections.size()));
   for (YamlMap& s : top.maps("smoke", false)) sc.smoke.push_back(parse_smoke_zone(s));
   for (YamlMap& s : top.maps("slip", false)) sc.slip.push_back(parse_slip_zone(s));
+  for (YamlMap& s : top.maps("faults", false)) sc.faults.push_back(parse_fault(s));
   parse_trajectory(top.child("trajectory"), sc.trajectory);
   parse_imu(top.child_or_empty("imu"), sc);
   parse_lidar(top.child_or_empty("lidar"), sc);

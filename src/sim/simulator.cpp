@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <variant>
 
 #include <fire_livwo/sim/camera_model.hpp>
 #include <fire_livwo/sim/imu_model.hpp>
@@ -65,13 +67,50 @@ struct Simulator::Impl {
   [[nodiscard]] double end_time() const {
     return std::min(trajectory.duration(), options.max_duration_s);
   }
+  /// The fault sensor j is in at time t, if any (the first listed wins).
+  [[nodiscard]] const SensorFault* fault_at(std::size_t j, double t) const {
+    for (const SensorFault& f : scenario.faults) {
+      if (static_cast<std::size_t>(f.sensor) == j && t >= f.start_s && t < f.end_s) return &f;
+    }
+    return nullptr;
+  }
 };
+
+namespace {
+// A blacked-out sensor keeps publishing, with nothing in its messages.
+void black_out(Measurement& m) {
+  if (auto* scan = std::get_if<LidarScan>(&m)) {
+    scan->points.clear();
+  } else if (auto* radar = std::get_if<RadarScan>(&m)) {
+    radar->points.clear();
+  } else if (auto* image = std::get_if<Image>(&m)) {
+    std::fill(image->data.begin(), image->data.end(), std::uint8_t{0});
+  } else if (auto* twist = std::get_if<WheelTwist>(&m)) {
+    twist->v_W.setZero();
+    if (twist->yaw_rate) twist->yaw_rate = 0.0;
+  }
+}
+}  // namespace
 
 Simulator::Simulator(const Scenario& scenario, SimulatorOptions options)
     : impl_(std::make_unique<Impl>(scenario, options)) {}
 Simulator::~Simulator() = default;
 
 bool Simulator::next(Measurement& m) {
+  for (;;) {
+    const int j = next_sensor(m);
+    if (j < 0) return false;
+    const SensorFault* f = impl_->fault_at(static_cast<std::size_t>(j), impl_->last_t);
+    if (f == nullptr) return true;
+    if (f->kind == FaultKind::kBlackout) {
+      black_out(m);
+      return true;
+    }
+    // kDropout: the message is never sent (the LiDAR's conditions row stays: the tunnel is there).
+  }
+}
+
+int Simulator::next_sensor(Measurement& m) {
   Impl& s = *impl_;
   std::size_t best = 5;
   double best_t = std::numeric_limits<double>::infinity();
@@ -80,7 +119,7 @@ bool Simulator::next(Measurement& m) {
     const double t = s.stamp(j, s.index[j]);
     if (t < best_t) best_t = t, best = j;
   }
-  if (best == 5) return false;
+  if (best == 5) return -1;
   ++s.index[best];
   s.last_t = best_t;
   const Trajectory& traj = s.trajectory;
@@ -123,7 +162,7 @@ bool Simulator::next(Measurement& m) {
       m = s.wheel.measure(best_t, [&traj](double t) { return traj.at(t); });
       break;
   }
-  return true;
+  return static_cast<int>(best);
 }
 
 double Simulator::duration() const { return impl_->trajectory.duration(); }

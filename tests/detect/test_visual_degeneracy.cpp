@@ -475,6 +475,74 @@ TEST(VisualDegeneracy, BadInputGivesNoReadingWithReason) {
   }
 }
 
+// Lamp-lit smoke: a dense veil (t ≈ 0.05) whose airlight falls from the lamp's axis (top
+// centre) to half of it at the image edges. One global airlight reads the darker veil as clear
+// (t̃ ≈ 1 − ω·A(x)/A_max, mean ≈ 0.4, above the paper's 0.4 or just at it); a local airlight
+// reads it as the dense smoke it is, and still reads the clear scenes as clear.
+cv::Mat lamp_lit_veil(double beta, double* mean_t) {
+  const Scene s = make_scene(1, false, 77U);
+  std::mt19937 rng(78);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  cv::Mat img(kH, kW, CV_8UC1);
+  double sum_t = 0.0;
+  for (int r = 0; r < kH; ++r) {
+    for (int c = 0; c < kW; ++c) {
+      const auto i = static_cast<std::size_t>(r * kW + c);
+      const double x = static_cast<double>(c) / (kW - 1) - 0.5;
+      const double y = static_cast<double>(r) / (kH - 1);
+      const double A = 0.9 * (1.0 - 0.5 * std::min(1.0, std::hypot(2.0 * x, y)));
+      const double t = std::exp(-beta * s.depth[i]);
+      sum_t += t;
+      const double v = 255.0 * (s.J[i][0] * t * A / 0.9 + A * (1.0 - t)) + noise(rng);
+      img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  }
+  *mean_t = sum_t / static_cast<double>(kW * kH);
+  return img;
+}
+
+TEST(VisualDegeneracy, LocalAirlightReadsLampLitSmoke) {
+  VisualDegeneracyConfig local;
+  local.airlight_window_fraction = 0.25;
+  double t_dense = 0.0;
+  const cv::Mat dense = lamp_lit_veil(1.0, &t_dense);
+  const VisualDegeneracyResult g = evaluate_visual_degeneracy(dense);
+  const VisualDegeneracyResult l = evaluate_visual_degeneracy(dense, local);
+  ASSERT_TRUE(g.valid && l.valid) << g.reason << l.reason;
+  std::printf("lamp-lit veil, true t̄=%.3f: O_V global %.3f, local %.3f\n", t_dense, g.observability,
+              l.observability);
+  EXPECT_GT(g.observability, 0.3);  // the global airlight's failure this option addresses
+  EXPECT_LT(l.observability, 0.2);
+  EXPECT_TRUE(l.degenerate);
+  double t_clear = 0.0;
+  const VisualDegeneracyResult c = evaluate_visual_degeneracy(lamp_lit_veil(0.0, &t_clear), local);
+  ASSERT_TRUE(c.valid) << c.reason;
+  EXPECT_GT(c.observability, 0.8);
+  // The clear scenes of the sweep stay clear, and O_V still falls with β.
+  double max_under = 0.0;
+  for (int kind = 0; kind < 3; ++kind) {
+    const Scene s = make_scene(kind, false, 100U + static_cast<std::uint32_t>(kind));
+    double previous = 2.0;
+    for (const double beta : kBetas) {
+      double t_bar = 0.0;
+      const VisualDegeneracyResult r =
+          evaluate_visual_degeneracy(haze(s, beta, false, &t_bar), local);
+      ASSERT_TRUE(r.valid) << r.reason;
+      if (beta == 0.0) {
+        EXPECT_GT(r.observability, 0.8) << s.name;
+      }
+      EXPECT_LE(r.observability, previous + 0.02) << s.name << " β=" << beta;
+      // The local airlight over-reads the haze where it is mild (the largest dark-channel
+      // value in a window is not the airlight unless the window holds dense haze).
+      EXPECT_LE(r.observability, t_bar + 0.1) << s.name << " β=" << beta;
+      EXPECT_GE(r.observability, t_bar - 0.4) << s.name << " β=" << beta;
+      max_under = std::max(max_under, t_bar - r.observability);
+      previous = r.observability;
+    }
+  }
+  std::printf("local airlight: largest under-reading of t̄ %.3f\n", max_under);
+}
+
 TEST(VisualDegeneracy, ConfigurationErrorsNameTheKey) {
   const auto expect_throw = [](VisualDegeneracyConfig cfg, const std::string& key) {
     try {
@@ -500,6 +568,9 @@ TEST(VisualDegeneracy, ConfigurationErrorsNameTheKey) {
   c = {}, c.min_airlight = 0.0, expect_throw(c, "min_airlight");
   c = {}, c.min_contrast = -0.1, expect_throw(c, "min_contrast");
   c = {}, c.max_saturated_fraction = 0.0, expect_throw(c, "max_saturated_fraction");
+  c = {}, c.airlight_window_fraction = -0.1, expect_throw(c, "airlight_window_fraction");
+  c = {}, c.airlight_window_fraction = 1.5, expect_throw(c, "airlight_window_fraction");
+  c = {}, c.local_airlight_floor = 0.0, expect_throw(c, "local_airlight_floor");
 }
 
 }  // namespace

@@ -4,6 +4,10 @@
 #include <string>
 
 #include <fire_livwo/sim/scenario.hpp>
+#include <fire_livwo/sim/simulator.hpp>
+
+#include <algorithm>
+#include <variant>
 
 namespace fire_livwo {
 namespace {
@@ -148,6 +152,88 @@ TEST(Scenario, BadTextureAndUnknownBuiltin) {
   EXPECT_NE(error_of(y).find("shiny"), std::string::npos);
   EXPECT_THROW(builtin_scenario_yaml("nope"), std::invalid_argument);
   EXPECT_THROW(resolve_scenario("/nonexistent/file.yaml"), std::invalid_argument);
+}
+
+TEST(Scenario, FaultsParseAndBadOnesNameTheKey) {
+  const std::string base = std::string(kMinimal) + "faults:\n";
+  const Scenario sc =
+      parse_scenario_yaml(base +
+                          "  - {sensor: lidar, kind: dropout, start_s: 3, end_s: 5}\n"
+                          "  - {sensor: camera, kind: blackout, start_s: 4, end_s: 6}\n");
+  ASSERT_EQ(sc.faults.size(), 2u);
+  EXPECT_EQ(sc.faults[0].sensor, FaultSensor::kLidar);
+  EXPECT_EQ(sc.faults[0].kind, FaultKind::kDropout);
+  EXPECT_DOUBLE_EQ(sc.faults[1].end_s, 6.0);
+  const std::string bad_sensor =
+      error_of(base + "  - {sensor: sonar, kind: dropout, start_s: 3, end_s: 5}\n");
+  EXPECT_NE(bad_sensor.find("faults[0].sensor"), std::string::npos) << bad_sensor;
+  EXPECT_NE(bad_sensor.find("sonar"), std::string::npos) << bad_sensor;
+  const std::string bad_kind =
+      error_of(base + "  - {sensor: radar, kind: smoke, start_s: 3, end_s: 5}\n");
+  EXPECT_NE(bad_kind.find("faults[0].kind"), std::string::npos) << bad_kind;
+  const std::string bad_end =
+      error_of(base + "  - {sensor: wheel, kind: blackout, start_s: 5, end_s: 5}\n");
+  EXPECT_NE(bad_end.find("faults[0].end_s"), std::string::npos) << bad_end;
+  const std::string unit =
+      error_of(base + "  - {sensor: wheel, kind: blackout, start: 5, end_s: 6}\n");
+  EXPECT_NE(unit.find("start"), std::string::npos) << unit;
+}
+
+// A dropout omits the sensor's messages in [start_s, end_s), a blackout empties them; the other
+// sensors and the times outside are untouched.
+TEST(Scenario, FaultsDropAndBlankTheSensorsMessages) {
+  const std::string yaml = std::string(kMinimal) +
+                           "lidar: {points_per_scan: 200}\n"
+                           "camera: {width_px: 64, height_px: 48}\n"
+                           "faults:\n"
+                           "  - {sensor: lidar, kind: dropout, start_s: 2, end_s: 3}\n"
+                           "  - {sensor: camera, kind: blackout, start_s: 2.5, end_s: 3.5}\n"
+                           "  - {sensor: radar, kind: dropout, start_s: 1, end_s: 2}\n"
+                           "  - {sensor: wheel, kind: blackout, start_s: 3, end_s: 4}\n";
+  SimulatorOptions opt;
+  opt.max_duration_s = 5.0;
+  Simulator sim(parse_scenario_yaml(yaml), opt);
+  int lidar_in = 0, lidar_out = 0, radar_in = 0, radar_out = 0, black = 0, lit_in = 0, lit_out = 0,
+      wheel_zero = 0, wheel_moving_in = 0, imu = 0;
+  Measurement m;
+  while (sim.next(m)) {
+    if (const auto* s = std::get_if<LidarScan>(&m)) {
+      (s->t >= 2.0 && s->t < 3.0 ? lidar_in : lidar_out) += 1;
+      if (!(s->t >= 2.0 && s->t < 3.0)) {
+        EXPECT_FALSE(s->points.empty()) << s->t;
+      }
+    } else if (const auto* r = std::get_if<RadarScan>(&m)) {
+      (r->t >= 1.0 && r->t < 2.0 ? radar_in : radar_out) += 1;
+    } else if (const auto* im = std::get_if<Image>(&m)) {
+      const bool all_black =
+          std::all_of(im->data.begin(), im->data.end(), [](std::uint8_t v) { return v == 0; });
+      if (im->t >= 2.5 && im->t < 3.5) {
+        black += all_black ? 1 : 0;
+        lit_in += all_black ? 0 : 1;
+      } else {
+        lit_out += all_black ? 0 : 1;
+      }
+    } else if (const auto* w = std::get_if<WheelTwist>(&m)) {
+      if (w->t >= 3.0 && w->t < 4.0) {
+        wheel_zero += w->v_W.isZero() ? 1 : 0;
+        wheel_moving_in += w->v_W.isZero() ? 0 : 1;
+      }
+    } else {
+      ++imu;
+    }
+  }
+  EXPECT_EQ(lidar_in, 0);
+  EXPECT_GE(lidar_out, 35);  // 10 Hz over 4 of the 5 s (the last scan must finish)
+  EXPECT_EQ(radar_in, 0);
+  EXPECT_GT(radar_out, 0);
+  EXPECT_GT(black, 0);
+  EXPECT_EQ(lit_in, 0);
+  EXPECT_GT(lit_out, 0);
+  EXPECT_GT(wheel_zero, 0);
+  EXPECT_EQ(wheel_moving_in, 0);
+  EXPECT_GT(imu, 0);
+  // The tunnel is still there while the LiDAR is down: one conditions row per scan period.
+  EXPECT_EQ(static_cast<int>(sim.conditions().size()), lidar_in + lidar_out + 10);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // textured plane rendered from two poses, the residual at the true and at wrong poses and
 // exposures, a Gauss–Newton solve coarse to fine that recovers pose and τ, and every rejection.
 #include <fire_livwo/testing/gtest_helpers.hpp>
+#include <fire_livwo/vision/patch_information.hpp>
 #include <fire_livwo/vision/patch_screen.hpp>
 #include <fire_livwo/vision/patch_warp.hpp>
 #include <fire_livwo/vision/photometric_factor.hpp>
@@ -10,11 +11,13 @@
 #include "vision/textured_plane.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -387,4 +390,97 @@ TEST(PhotometricFactor, RejectsBadConstruction) {
   EXPECT_THROW(fl::PhotometricFactor(s.cur.level(0), s.camera, T_I_C(), m), std::invalid_argument);
   m.reference(3) = 0.0;
   EXPECT_NO_THROW(fl::PhotometricFactor(s.cur.level(0), s.camera, T_I_C(), m));
+}
+
+// The nuisance Jacobian of linearize(): its position columns factor the pose columns of J
+// (J_pose = N₀₁·M for one 2×6 M, the projection's Jacobian shared by the 64 rows), the gain
+// column is τ times J's τ column (τ I / σ) and the offset column is τ / σ.
+TEST(PatchInformation, NuisanceJacobianOfTheFactor) {
+  const Scene& s = scene();
+  const std::vector<fl::Vec3d> points = s.points();
+  int checked = 0;
+  for (int level = 0; level < 3; ++level) {
+    for (std::size_t i = 0; i < points.size() && checked < 12 * (level + 1); i += 7) {
+      fl::PhotometricFactor f;
+      if (!make_factor(s, points[i], level, s.T_G_Cc, &f)) continue;
+      const double tau = 1.3;
+      const ExpoState x = Scene::state_at(s.T_G_Cc, tau);
+      fl::FactorResidual<fl::PhotometricFactor> r;
+      fl::FactorJacobian<fl::PhotometricFactor> J;
+      fl::PatchNuisanceJacobian N;
+      if (!f.linearize(x, r, &J, &N)) continue;
+      const Eigen::Matrix<double, fl::kPatchArea, 2> G = N.leftCols<2>();
+      const Eigen::Matrix<double, 2, 6> M =
+          (G.transpose() * G).ldlt().solve(G.transpose() * J.leftCols<6>());
+      EXPECT_LT((G * M - J.leftCols<6>()).norm(), 1e-9 * (1.0 + J.leftCols<6>().norm()))
+          << "level " << level;
+      EXPECT_LT((N.col(2) - tau * J.col(6)).norm(), 1e-9 * N.col(2).norm());
+      EXPECT_LT((N.col(3).array() - tau / f.patch().sigma).abs().maxCoeff(), 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 12);
+}
+
+// add_patch_information equals the explicit 64×64 inverse of R = ns·I + N Σ Nᵀ (any subset of
+// the nuisances), reduces to JᵀJ/ns without nuisances, bounds a patch's pose information by the
+// image point's Mᵀ M / σ_u², and a pure brightness change of the patch gives no pose gradient.
+TEST(PatchInformation, WoodburyMatchesTheExplicitInverseAndBoundsThePatch) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 24; ++trial) {
+    fl::PatchNuisanceJacobian N;
+    for (int k = 0; k < fl::kPatchArea; ++k) {
+      N.row(k) << 3.0 * n(rng), 3.0 * n(rng), 10.0 + 3.0 * n(rng), 0.1;
+    }
+    Eigen::Matrix<double, 2, 7> M;
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 7; ++b) M(a, b) = 50.0 * n(rng);
+    }
+    Eigen::Matrix<double, fl::kPatchArea, 7> J = N.leftCols<2>() * M;
+    J.col(6) = N.col(2);  // the exposure column
+    Eigen::Matrix<double, fl::kPatchArea, 1> r;
+    for (int k = 0; k < fl::kPatchArea; ++k) r(k) = n(rng);
+    const double ns = 1.0 + trial % 3, su = 0.25 * (1 + trial % 4);
+    fl::PatchNuisanceSigmas sigma{su, su, trial % 2 == 0 ? 0.3 : 0.0, trial % 3 == 0 ? 0.0 : 10.0};
+    Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> g = Eigen::Matrix<double, 7, 1>::Zero();
+    double cost = 0.0;
+    fl::add_patch_information(J, r, N, sigma, ns, H, g, cost);
+    Eigen::MatrixXd R = ns * Eigen::MatrixXd::Identity(fl::kPatchArea, fl::kPatchArea);
+    for (int c = 0; c < 4; ++c) {
+      const double s = sigma[static_cast<std::size_t>(c)];
+      R += s * s * N.col(c) * N.col(c).transpose();
+    }
+    const Eigen::MatrixXd Ri = R.inverse();
+    const Eigen::MatrixXd H_ref = J.transpose() * Ri * J;
+    EXPECT_LT((H - H_ref).norm(), 1e-7 * H_ref.norm()) << trial;
+    EXPECT_LT((g - J.transpose() * Ri * r).norm(), 1e-7 * (1.0 + g.norm())) << trial;
+    EXPECT_NEAR(cost, r.dot(Ri * r), 1e-7 * cost) << trial;
+    const Eigen::Matrix<double, 6, 6> bound =
+        M.leftCols<6>().transpose() * M.leftCols<6>() / (su * su) - H.topLeftCorner<6, 6>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(bound);
+    EXPECT_GE(es.eigenvalues().minCoeff(), -1e-7 * bound.norm()) << trial;
+    if (sigma[2] > 0.0 && sigma[3] > 0.0) {
+      // A brightness change γ·I + b of the patch: no pose gradient (up to 1/(σ² NᵀN)).
+      Eigen::Matrix<double, 7, 7> Hb = Eigen::Matrix<double, 7, 7>::Zero();
+      Eigen::Matrix<double, 7, 1> gb = Eigen::Matrix<double, 7, 1>::Zero();
+      double cb = 0.0;
+      const Eigen::Matrix<double, fl::kPatchArea, 1> rb = 0.2 * N.col(2) + 5.0 * N.col(3);
+      fl::add_patch_information(J, rb, N, sigma, ns, Hb, gb, cb);
+      Eigen::Matrix<double, 7, 1> g_plain = J.transpose() * rb / ns;
+      EXPECT_LT(gb.head<6>().norm(), 0.05 * g_plain.head<6>().norm()) << trial;
+    }
+  }
+  fl::PatchNuisanceJacobian N = fl::PatchNuisanceJacobian::Random();
+  const Eigen::Matrix<double, fl::kPatchArea, 7> J =
+      Eigen::Matrix<double, fl::kPatchArea, 7>::Random();
+  const Eigen::Matrix<double, fl::kPatchArea, 1> r =
+      Eigen::Matrix<double, fl::kPatchArea, 1>::Random();
+  Eigen::Matrix<double, 7, 7> H0 = Eigen::Matrix<double, 7, 7>::Zero();
+  Eigen::Matrix<double, 7, 1> g0 = Eigen::Matrix<double, 7, 1>::Zero();
+  double c0 = 0.0;
+  fl::add_patch_information(J, r, N, fl::PatchNuisanceSigmas{0.0, 0.0, 0.0, 0.0}, 2.0, H0, g0, c0);
+  EXPECT_LT((H0 - J.transpose() * J / 2.0).norm(), 1e-9 * H0.norm());
+  EXPECT_NEAR(c0, r.squaredNorm() / 2.0, 1e-9 * c0);
 }

@@ -54,6 +54,14 @@ struct VisualDegeneracyConfig {
   /// Smallest range max − min of the min-over-channels image [fraction of full scale]; a flatter
   /// frame carries no information (uniform, all black, all saturated) and gives no reading.
   double min_contrast = 0.01;
+  /// Side of the window of a local airlight, as a fraction of the image's shorter side [-];
+  /// 0: one global airlight (He et al., the paper). Beyond the paper: lamps on the robot light
+  /// the smoke unevenly, and against one global A the darker parts of a dense veil read
+  /// t̃ ≈ 1 − ω·0.5 (docs/detect.md).
+  double airlight_window_fraction = 0.0;
+  /// The local airlight is at least this fraction of the global one [-], so that a clear but
+  /// dark region keeps its high transmittance.
+  double local_airlight_floor = 0.5;
   /// Largest share of pixels clipped at full scale in every channel [-]; above it the frame is
   /// over-exposed and gives no reading.
   double max_saturated_fraction = 0.5;

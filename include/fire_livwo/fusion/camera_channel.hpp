@@ -43,6 +43,7 @@
 #include <fire_livwo/map/voxel_key.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
 #include <fire_livwo/vision/image_pyramid.hpp>
+#include <fire_livwo/vision/patch_information.hpp>
 #include <fire_livwo/vision/patch_warp.hpp>
 #include <fire_livwo/vision/photometric_factor.hpp>
 #include <fire_livwo/vision/visual_map.hpp>
@@ -229,7 +230,7 @@ class CameraChannel {
     // the fused step. τ is left out: it follows the recorded exposure (a row of its own, not in
     // P), so an auto-exposure step moves it by many of its random-walk σ legitimately.
     const Eigen::Matrix<double, 6, 1> d = local_minus(x_star_, x_hat_).template head<6>();
-    const Matrix6 H = information_at(x_star_).template topLeftCorner<6, 6>() / noise_scale_;
+    const Matrix6 H = information_at(x_star_, noise_scale_).template topLeftCorner<6, 6>();
     const Eigen::Matrix<double, 6, 1> Pd = P_m.template topLeftCorner<6, 6>().ldlt().solve(d);
     const Eigen::Matrix<double, 6, 1> HPd =
         (H + Matrix6::Identity() * 1e-9 * H.trace()).ldlt().solve(Pd);
@@ -252,18 +253,16 @@ class CameraChannel {
     const VecK shift = iteration == 0 ? local_minus(x, x_star_) : VecK::Zero();
     FactorResidual<Factor> r;
     FactorJacobian<Factor> J;
+    PatchNuisanceJacobian G;
     for (std::size_t i = 0; i < factors_[0].size(); ++i) {
       if (!alive_[i]) continue;
-      if (!factors_[0][i].linearize(iteration == 0 ? x_star_ : x, r, &J)) continue;
+      if (!factors_[0][i].linearize(iteration == 0 ? x_star_ : x, r, &J, &G)) continue;
       if (iteration == 0) r += J * shift;
-      H.noalias() += J.transpose() * J;
-      g.noalias() += J.transpose() * r;
-      cost += r.squaredNorm();
+      add_patch(J, r, G, noise_scale_, H, g, cost);
       ++n;
     }
     if (n == 0) return;
-    const double w = weight_ / noise_scale_;
-    H *= w, g *= w, cost *= w;
+    H *= weight_, g *= weight_, cost *= weight_;
     add_exposure_prior(x, H, g, cost);
     acc.template add_information<Components>(H, g, cost, n, n * kPatchArea);
     used_ = true;
@@ -490,12 +489,13 @@ class CameraChannel {
     VecK gm = VecK::Zero();
     FactorResidual<Factor> r;
     FactorJacobian<Factor> J;
+    PatchNuisanceJacobian G;
+    double cost_m = 0.0;
     int n = 0;
     for (std::size_t i = 0; i < fs.size(); ++i) {
       if (l == 0 && !alive_[i]) continue;
-      if (!fs[i].linearize(x_star_, r, &J)) continue;
-      Hm.noalias() += J.transpose() * J;
-      gm.noalias() += J.transpose() * r;
+      if (!fs[i].linearize(x_star_, r, &J, &G)) continue;
+      add_patch(J, r, G, 1.0, Hm, gm, cost_m);
       ++n;
     }
     if (n < config_.min_patches) return false;
@@ -546,16 +546,29 @@ class CameraChannel {
     }
     return rows > 0 ? sum / static_cast<double>(rows) : 1.0;
   }
-  // Σ JᵀJ of the level-0 patches alive at x (weight 1, σ_grey).
-  MatK information_at(const State& x) const {
+  // The information of the level-0 patches alive at x (add_patch with the noise scale ns).
+  MatK information_at(const State& x, double ns) const {
     FactorResidual<Factor> r;
     FactorJacobian<Factor> J;
+    PatchNuisanceJacobian G;
     MatK H = MatK::Zero();
+    VecK g = VecK::Zero();
+    double cost = 0.0;
     for (std::size_t i = 0; i < factors_[0].size(); ++i) {
-      if (!alive_[i] || !factors_[0][i].linearize(x, r, &J)) continue;
-      H.noalias() += J.transpose() * J;
+      if (!alive_[i] || !factors_[0][i].linearize(x, r, &J, &G)) continue;
+      add_patch(J, r, G, ns, H, g, cost);
     }
     return H * weight_;
+  }
+
+  // One patch's rows with its nuisances (position, gain, offset) marginalised
+  // (patch_information.hpp; σ from the config).
+  void add_patch(const FactorJacobian<Factor>& J, const FactorResidual<Factor>& r,
+                 const PatchNuisanceJacobian& G, double ns, MatK& H, VecK& g, double& cost) const {
+    const PatchNuisanceSigmas sigma{config_.patch_position_sigma_px,
+                                    config_.patch_position_sigma_px, config_.patch_gain_sigma,
+                                    config_.patch_offset_sigma_grey};
+    add_patch_information(J, r, G, sigma, ns, H, g, cost);
   }
   std::size_t alive_count() const {
     return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), true));

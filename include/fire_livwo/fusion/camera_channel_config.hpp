@@ -21,6 +21,17 @@ struct CameraChannelConfig {
   int coarse_iterations = 3;
   /// Photometric noise σ of a patch pixel [grey levels] (FAST-LIVO2: σ² = 100).
   double sigma_grey = 10.0;
+  /// Nuisances of a patch, marginalised (vision/patch_information.hpp); 0 leaves one out, all 0
+  /// (the default) treats the 64 pixels as independent (FAST-LIVO2). Off by default: on the
+  /// simulator they did not make the camera safe (docs/vision.md, measured on `smoke`).
+  /// σ of a position error common to the patch's pixels [level-0 px] (the map point's depth and
+  /// plane, the affine warp, blur): a patch informs at most as an image point with this σ.
+  double patch_position_sigma_px = 0.0;
+  /// σ of a relative gain of the current patch [-] (robot-mounted lamps light a point ∝ 1/d²;
+  /// smoke attenuates the texture): brightness changes are not read as motion.
+  double patch_gain_sigma = 0.0;
+  /// σ of an offset of the current patch [grey levels] (the smoke's veil, stray light).
+  double patch_offset_sigma_grey = 0.0;
   /// Fewer valid patches than this: no visual update.
   int min_patches = 10;
   /// Map points used per image at most (the grid already bounds them; FAST-LIVO2: ≈ 400).
@@ -42,8 +53,17 @@ struct CameraChannelConfig {
   PatchScreenOptions screen;
   /// The visual map.
   VisualMapConfig map;
-  /// The dark-channel detector run on every image (O_V, D_V; paper §V-C-1).
-  VisualDegeneracyConfig detector;
+  /// The dark-channel detector run on every image (O_V, D_V; paper §V-C-1), with a local
+  /// airlight over a quarter of the image: the robot carries its lamps, and against one global
+  /// airlight the lamp-lit veil of `smoke` (β = 1/m) read O_V ≥ 0.43 (never D_V); locally it
+  /// reads 0.19 there and 0.60–0.73 in the clear tunnel (docs/detect.md).
+  VisualDegeneracyConfig detector = lamp_lit_detector();
+
+  static VisualDegeneracyConfig lamp_lit_detector() {
+    VisualDegeneracyConfig d;
+    d.airlight_window_fraction = 0.25;
+    return d;
+  }
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
@@ -53,6 +73,14 @@ struct CameraChannelConfig {
     detail::require(coarse_iterations >= 0 && coarse_iterations <= 20, kOwner, "coarse_iterations",
                     coarse_iterations, "must be in [0, 20]");
     detail::require(pos(sigma_grey), kOwner, "sigma_grey", sigma_grey, "must be finite and > 0");
+    detail::require(std::isfinite(patch_position_sigma_px) && patch_position_sigma_px >= 0.0,
+                    kOwner, "patch_position_sigma_px", patch_position_sigma_px,
+                    "must be finite and >= 0 [px]");
+    detail::require(std::isfinite(patch_gain_sigma) && patch_gain_sigma >= 0.0, kOwner,
+                    "patch_gain_sigma", patch_gain_sigma, "must be finite and >= 0");
+    detail::require(std::isfinite(patch_offset_sigma_grey) && patch_offset_sigma_grey >= 0.0,
+                    kOwner, "patch_offset_sigma_grey", patch_offset_sigma_grey,
+                    "must be finite and >= 0 [grey levels]");
     detail::require(min_patches >= 1, kOwner, "min_patches", min_patches, "must be >= 1");
     detail::require(max_patches >= min_patches, kOwner, "max_patches", max_patches,
                     "must be >= min_patches");

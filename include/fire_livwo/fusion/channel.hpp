@@ -4,7 +4,7 @@
 ///
 ///   struct MyChannel {
 ///     static constexpr ChannelKind kKind = ChannelKind::kRadar;  // which weight it takes
-///     static constexpr bool kGeometric = true;    // its information enters the detector O_G
+///     static constexpr bool kGeometric = true;    // its information (× weight) enters O_G
 ///     const char* name() const;
 ///     // At the predicted state, before the update: undistort with ctx.track, associate, build
 ///     // the pose information block the detector reads. Fills report; false: no data this frame.

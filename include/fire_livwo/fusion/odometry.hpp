@@ -232,10 +232,13 @@ class Odometry {
     ScopedStageTimer timer(result.timing.detect_ms);
     Matrix6 H = Matrix6::Zero();
     bool any = false;
+    // Only the information the update would take: a channel the policy switched off (weight 0,
+    // e.g. the radar in LIV) must not mask or raise O_G, and a down-weighted one counts with its
+    // weight. The weights are the previous frame's decision (detect → decide → update).
     for_each_channel([&](auto& c) {
       if constexpr (std::decay_t<decltype(c)>::kGeometric) {
-        if (result.channels[static_cast<std::size_t>(c.kKind)].has_data) {
-          H += c.prior_information();
+        if (result.channels[static_cast<std::size_t>(c.kKind)].has_data && c.weight() > 0.0) {
+          H += c.weight() * c.prior_information();
           any = true;
         }
       }

@@ -50,6 +50,23 @@ struct SlipZone {
   double lateral_mps = 0.05;  ///< 1σ of the lateral skid velocity reported under slip [m/s]
 };
 
+/// The sensor a fault hits.
+enum class FaultSensor { kLidar = 1, kRadar = 2, kCamera = 3, kWheel = 4 };
+/// What the sensor does during a fault.
+enum class FaultKind {
+  kDropout = 0,   ///< no messages at all (driver stopped, cable cut)
+  kBlackout = 1,  ///< messages keep coming but empty: black images, scans without points,
+                  ///< wheel twists of zero speed (a stalled encoder)
+};
+/// A sensor fault over a time interval of the run [start_s, end_s) (fault injection: `full`
+/// must keep running through it, and frames.csv shows what it did).
+struct SensorFault {
+  FaultSensor sensor = FaultSensor::kCamera;
+  FaultKind kind = FaultKind::kDropout;
+  double start_s = 0.0;  ///< [s] from the start of the run
+  double end_s = 0.0;    ///< [s]
+};
+
 /// What a LiDAR reports when a beam yields several detectable echoes (smoke bins, the surface).
 enum class LidarReturnMode {
   kFirst = 0,      ///< the nearest echo above threshold (Livox driver default)
@@ -196,6 +213,7 @@ struct Scenario {
   std::vector<TunnelSection> sections;  ///< centre line, in order
   std::vector<SmokeZone> smoke;         ///< smoke zones
   std::vector<SlipZone> slip;           ///< wheel-slip zones
+  std::vector<SensorFault> faults;      ///< sensor faults (none by default)
   TrajectoryModel trajectory;           ///< motion
   ImuModel imu;                         ///< IMU model
   LidarModel lidar;                     ///< LiDAR model

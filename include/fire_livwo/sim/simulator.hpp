@@ -39,7 +39,8 @@ struct ControlPoint {
 };
 
 /// Pulls measurements in stamp order (ties: IMU, LiDAR, radar, camera, wheel). A LiDAR scan is
-/// stamped with its start and emitted at that position of the stream.
+/// stamped with its start and emitted at that position of the stream. Scenario faults apply at
+/// a message's stamp (a scan's start): a dropout omits the message, a blackout empties it.
 class Simulator {
  public:
   /// Builds world, trajectory and sensor models.
@@ -73,6 +74,8 @@ class Simulator {
   [[nodiscard]] std::size_t camera_rays() const;
 
  private:
+  // The next measurement without the faults; its sensor index (IMU 0 … wheel 4), -1 at the end.
+  int next_sensor(Measurement& m);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

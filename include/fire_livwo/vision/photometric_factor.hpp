@@ -31,6 +31,7 @@
 #include <fire_livwo/core/so3.hpp>
 #include <fire_livwo/vision/image_pyramid.hpp>
 #include <fire_livwo/vision/patch.hpp>
+#include <fire_livwo/vision/patch_information.hpp>
 #include <fire_livwo/vision/patch_screen.hpp>
 #include <fire_livwo/vision/pinhole_camera.hpp>
 
@@ -110,10 +111,16 @@ class PhotometricPatchFactor {
   }
 
   /// Whitened residual and its Jacobian over (δθ, δp_G_I[, δτ]); false when the point is behind
-  /// the camera or the patch leaves the image (rejection() says which).
+  /// the camera or the patch leaves the image (rejection() says which). With J and `N`, also the
+  /// residual's derivatives w.r.t. the patch's nuisances (patch_information.hpp), columns
+  ///   0, 1: the patch centre's level-0 pixel position u_i, (τ/σ) 2^−l g_kᵀ (the pose columns
+  ///         of J are N.leftCols(2) · ∂u_i/∂(δθ, δp));
+  ///   2:    a relative gain of the current patch, I ← (1 + γ) I: τ I_l / σ;
+  ///   3:    an offset of the current patch, I ← I + b [grey levels]: τ / σ.
   template <class State>
   bool linearize(const State& x, FactorResidual<PhotometricPatchFactor>& r,
-                 FactorJacobian<PhotometricPatchFactor>* J = nullptr) const {
+                 FactorJacobian<PhotometricPatchFactor>* J = nullptr,
+                 PatchNuisanceJacobian* N = nullptr) const {
     const Mat3d& R = x.template get<nav::R_G_I>();
     const Vec3d p_I = R.transpose() * (m_.p_G - x.template get<nav::p_G_I>());
     const Vec3d p_C = R_C_I_ * p_I + p_C_I_;
@@ -154,6 +161,7 @@ class PhotometricPatchFactor {
           const double gv = bottom - top;
           J->template block<1, 6>(k, 0) = (a * gu) * M.row(0) + (a * gv) * M.row(1);
           if constexpr (kEstimateExposure) (*J)(k, 6) = inv_sigma * I;
+          if (N != nullptr) N->row(k) << a * scale_ * gu, a * scale_ * gv, a * I, a;
         }
       }
     }
