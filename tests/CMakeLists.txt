@@ -17,7 +17,7 @@ function(fire_livwo_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-foreach(module IN ITEMS core factors sensors radar map vision detect registration sim io eval fusion app fuzz)
+foreach(module IN ITEMS core factors sensors radar map vision detect registration sim io eval fusion app fuzz ros)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt"
      AND NOT module IN_LIST FIRE_LIVWO_DISABLE_MODULES)
     add_subdirectory(${module})

@@ -1,11 +1,13 @@
 /// @file `fire_livwo run`: odometry on a built-in / YAML scenario simulated in-process
 /// (`--scenario`) or on a bag written by `fire_livwo sim` (`--bag`). Writes DIR/trajectory.tum,
 /// DIR/map.pcd, DIR/frames.csv (one row per frame: status, tracking, error and σ against ground
-/// truth, NEES, O_G / D_G, degenerate direction, counts, timing) and DIR/summary.json (keys in
-/// docs/lio.md); a progress bar on stderr; the figures on stdout at the end. The failure
-/// criterion and the scoring up to the failure are in run_report.hpp. With `--modes a,b,...`
-/// (or `--all-modes`) the stream is simulated or read once and fanned out to one thread per
-/// mode; each writes DIR/<mode>/ and the comparison table goes to DIR/modes.md and modes.csv.
+/// truth, NEES, O_G / D_G, degenerate direction, counts, timing), DIR/summary.json (keys in
+/// docs/lio.md) and DIR/odometry.yaml (the configuration the mode ran with, every key; `--config`
+/// takes it back, docs/configuration.md); a progress bar on stderr; the figures on stdout at the
+/// end. The failure criterion and the scoring up to the failure are in run_report.hpp. With
+/// `--modes a,b,...` (or `--all-modes`) the stream is simulated or read once and fanned out to one
+/// thread per mode; each writes DIR/<mode>/ and the comparison table goes to DIR/modes.md and
+/// modes.csv.
 
 #include <CLI/CLI.hpp>
 
@@ -20,6 +22,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <fire_livwo/io/odometry_config_io.hpp>
 
 #include "command_registry.hpp"
 #include "measurement_fanout.hpp"
@@ -82,6 +86,21 @@ void create_folder(const fs::path& dir) {
   }
 }
 
+/// The configuration one mode runs with, as a file (--print-config; DIR/odometry.yaml, which
+/// reproduces the run with --config).
+std::string effective_config_yaml(const std::string& mode, const RunOptions& o,
+                                  const RunSource& source) {
+  OdometryFileConfig f;
+  f.odometry = odometry_config_for(source.calibration, o, mode, source.radar_config);
+  f.camera = camera_config_for(o);
+  return odometry_config_yaml(f);
+}
+
+void write_effective_config(const std::string& mode, const RunOptions& o, const RunSource& source,
+                            const fs::path& dir) {
+  std::ofstream((dir / "odometry.yaml").string()) << effective_config_yaml(mode, o, source);
+}
+
 /// One mode, fed straight from the source.
 void run_one(const std::string& mode, const RunOptions& o, RunSource& source, bool figures) {
   ModeRun run(mode, o, source);
@@ -99,6 +118,7 @@ void run_one(const std::string& mode, const RunOptions& o, RunSource& source, bo
   progress.update(1.0, data_t, run.recorder().frames(), run.recorder().last_frame_ms(), true);
   progress.done();
   run.write_outputs(o.out);
+  write_effective_config(mode, o, source, o.out);
   run.print(o.out);
   if (figures) run.write_figures(o.out);
 }
@@ -174,6 +194,7 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
     if (errors[i].empty()) {
       create_folder(dir);
       runs[i]->write_outputs(dir);
+      write_effective_config(modes[i], o, source, dir);
       runs[i]->print(dir);
       if (figures) runs[i]->write_figures(dir);
       row.scores = runs[i]->recorder().scores();
@@ -195,22 +216,50 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
   }
 }
 
-void run(const RunOptions& o, bool figures) {
+void run(const RunOptions& options, bool figures) {
+  RunOptions o = options;
   if (o.scenario.empty() == o.bag.empty()) {
     throw CommandError("give exactly one of --scenario NAME|FILE.yaml and --bag FILE.bag", 2);
   }
+  if (o.out.empty() && !o.print_config) throw CommandError("--out DIR is required", 2);
+  // --config: a bag preset (with --bag) and / or the odometry's section `odometry`, read here once
+  // so that a bad key fails before the stream is simulated or read.
+  const bool preset = config_is_bag_preset(o);
+  if (preset && !o.scenario.empty()) {
+    throw CommandError("--config " + o.config +
+                           " is a bag preset (it has a 'sensors' section): with --scenario give "
+                           "an odometry file (only the section 'odometry', "
+                           "docs/configuration.md), or read a bag with --bag",
+                       2);
+  }
+  if (!o.config.empty()) {
+    std::vector<std::string> keys;
+    const OdometryFileConfig file = read_odometry_file(o, OdometryFileConfig{}, &keys);
+    if (!o.mode_given &&
+        std::find(keys.begin(), keys.end(), "odometry.policy.mode") != keys.end()) {
+      o.mode = to_string(file.odometry.policy.mode);
+    }
+  }
   const std::vector<std::string> modes = requested_modes(o);
-  create_folder(o.out);
+  if (!o.print_config) create_folder(o.out);
   SimulatedSensors sensors;
   for (const std::string& mode : modes) {
     sensors.wheel = sensors.wheel || uses_wheel(mode);
     sensors.radar = sensors.radar || uses_radar(mode);
     sensors.camera = sensors.camera || uses_camera(mode);
   }
-  if (!o.config.empty() && !o.radar_config.empty()) {
+  if (preset && !o.radar_config.empty()) {
     throw CommandError("give either --config PRESET.yaml or --radar-config FILE.yaml, not both", 2);
   }
-  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config, o.config);
+  RunSource source = RunSource::open(o.scenario, o.bag, o.calib, sensors, o.radar_config,
+                                     preset ? o.config : std::string());
+  if (o.print_config) {
+    for (const std::string& mode : modes) {
+      std::printf("# fire_livwo run: the configuration of --mode %s on %s\n%s", mode.c_str(),
+                  source.description.c_str(), effective_config_yaml(mode, o, source).c_str());
+    }
+    return;
+  }
   if (modes.size() == 1) {
     run_one(modes.front(), o, source, figures);
   } else {
@@ -232,7 +281,8 @@ void add_run(CLI::App& sub) {
       sub.add_option("--mode", o->mode,
                      "fusion mode: lio, base (LiDAR + camera), livw (LiDAR + wheel), livr (LiDAR + "
                      "radar), livrw, rio (radar + IMU), all (every channel), full (adaptive: the "
-                     "wheel on while D_G = 1)");
+                     "wheel on while D_G = 1); default lio, or the --config file's "
+                     "policy.mode");
   auto* modes = sub.add_option("--modes", o->modes,
                                "several modes, comma-separated, on one stream (simulated or read "
                                "once): DIR/<mode>/ each and the table DIR/modes.md, modes.csv");
@@ -244,10 +294,17 @@ void add_run(CLI::App& sub) {
   sub.add_option("--radar-config", o->radar_config,
                  "with --mode rio: read --bag as a driver's radar + IMU bag with this front-end "
                  "file (topics, fields, filter, extrinsic, IMU noise; docs/radar.md)");
-  sub.add_option("--config", o->config,
-                 "read --bag as this preset says (topics, message types, field layouts, clocks; "
-                 "config/presets/*.yaml, docs/bags.md)");
-  sub.add_option("--out", o->out, "output folder")->required();
+  sub.add_option(
+      "--config", o->config,
+      "with --bag: a preset (a 'sensors' section: topics, message types, field layouts, "
+      "clocks; config/presets/*.yaml, docs/bags.md); its section 'odometry' (also alone, "
+      "with --scenario or --bag) configures the odometry (docs/configuration.md; "
+      "defaults config/odometry.yaml). Precedence: defaults < calibration < this file < "
+      "the odometry flags (--downsample, --plain-update, ...) < the mode options");
+  sub.add_flag("--print-config", o->print_config,
+               "print the effective odometry configuration of each mode (YAML, every key) and "
+               "exit without running");
+  sub.add_option("--out", o->out, "output folder (also gets odometry.yaml, the configuration)");
   sub.add_option("--max-time", o->max_time_s, "stop after this much data [s]")
       ->check(CLI::PositiveNumber);
   sub.add_flag("--quiet", o->quiet, "no progress bar");
@@ -291,7 +348,10 @@ void add_run(CLI::App& sub) {
   auto no_figures = std::make_shared<bool>(false);
   sub.add_flag("--no-figures", *no_figures,
                "no PNG figures (trajectory.png, degeneracy.png; trajectories.png with --modes)");
-  sub.callback([o, no_figures] { run(*o, !*no_figures); });
+  sub.callback([o, no_figures, mode, modes, all] {
+    o->mode_given = mode->count() > 0 || modes->count() > 0 || all->count() > 0;
+    run(*o, !*no_figures);
+  });
 }
 
 const CommandRegistrar kRegistrar{"run", "run the odometry on a scenario or a bag", &add_run};

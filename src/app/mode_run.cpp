@@ -91,7 +91,7 @@ void print_camera(const CameraChannel<State>& cam, const std::string& mode) {
 class Pipeline {
  public:
   virtual ~Pipeline() = default;
-  virtual void process(const LioFrame& frame, RunRecorder& recorder) = 0;
+  virtual void process(const LioFrame& frame, RunRecorder& recorder, const FrameHook& hook) = 0;
   virtual bool initialised() const = 0;
   virtual const VoxelMap& map() const = 0;
   virtual void print_channels(const std::string& mode, const RunSource& source) const = 0;
@@ -102,8 +102,10 @@ class PipelineOf : public Pipeline {
  public:
   template <class... Args>
   explicit PipelineOf(Args&&... args) : odometry_(std::forward<Args>(args)...) {}
-  void process(const LioFrame& frame, RunRecorder& recorder) override {
-    recorder.record(odometry_.process(frame));
+  void process(const LioFrame& frame, RunRecorder& recorder, const FrameHook& hook) override {
+    const auto r = odometry_.process(frame);
+    recorder.record(r);
+    if (hook) hook(frame_output_of(r, frame, recorder));
   }
   bool initialised() const override { return odometry_.initialised(); }
   const VoxelMap& map() const override { return odometry_.map(); }
@@ -169,10 +171,10 @@ struct ModeRun::Impl {
       pipeline = make_pipeline<LivrOdometry>(s.truth, config, T_I_L, radar_mount);
 #ifdef FIRE_LIVWO_HAVE_LIV
     } else if (uses_full_system(m)) {
-      pipeline = make_pipeline<FullOdometry>(s.truth, config, CameraChannelConfig{},
+      pipeline = make_pipeline<FullOdometry>(s.truth, config, camera_config_for(o),
                                              FullRig{rig, radar_mount, wheel_mount});
     } else if (uses_camera(m)) {
-      pipeline = make_pipeline<LivOdometry>(s.truth, config, CameraChannelConfig{}, rig);
+      pipeline = make_pipeline<LivOdometry>(s.truth, config, camera_config_for(o), rig);
 #endif
     } else if (uses_wheel(m)) {
       pipeline = make_pipeline<LiwOdometry>(s.truth, config, T_I_L, wheel_mount);
@@ -189,6 +191,7 @@ struct ModeRun::Impl {
   RunRecorder recorder;
   std::unique_ptr<Pipeline> pipeline;
   LioFrame frame;
+  FrameHook hook;
   std::chrono::steady_clock::time_point t_start;
   double wall_s = 0.0;
 };
@@ -202,16 +205,20 @@ const std::string& ModeRun::mode() const { return impl_->mode; }
 
 const RunRecorder& ModeRun::recorder() const { return impl_->recorder; }
 
+void ModeRun::set_frame_hook(FrameHook hook) { impl_->hook = std::move(hook); }
+
+const VoxelMap& ModeRun::map() const { return impl_->pipeline->map(); }
+
 void ModeRun::add(Measurement m) {
   Impl& r = *impl_;
   r.assembler.add(std::move(m));
-  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder);
+  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder, r.hook);
 }
 
 void ModeRun::finish() {
   Impl& r = *impl_;
   r.assembler.finish();
-  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder);
+  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder, r.hook);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t_start).count();
 
   const FrameAssemblerStats& as = r.assembler.stats();

@@ -4,16 +4,25 @@
 /// fan-out of `--modes`), then finished, written and printed.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include <fire_livwo/sensors/measurement.hpp>
 
+#include "frame_output.hpp"
 #include "run_options.hpp"
 #include "run_report.hpp"
 #include "run_source.hpp"
 
+namespace fire_livwo {
+class VoxelMap;
+}  // namespace fire_livwo
+
 namespace fire_livwo::app {
+
+/// Called after every frame a ModeRun processes, with what the frame gave.
+using FrameHook = std::function<void(const FrameOutput&)>;
 
 /// The pipeline of one mode (odometry, assembler, recorder).
 class ModeRun {
@@ -43,6 +52,10 @@ class ModeRun {
   void print(const std::filesystem::path& dir) const;
   /// The recorder (frames so far; scores after finish()).
   const RunRecorder& recorder() const;
+  /// Calls `hook` after every frame from now on (a live consumer: the ROS node); {} stops it.
+  void set_frame_hook(FrameHook hook);
+  /// The odometry's map so far.
+  const VoxelMap& map() const;
 
  private:
   struct Impl;

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
+
+#include <fire_livwo/io/sensor_bag_config.hpp>
 
 #include "command_registry.hpp"
 
@@ -57,10 +60,11 @@ std::vector<std::string> requested_modes(const RunOptions& o) {
 
 bool uses_full_system(const std::string& mode) {
 #ifdef FIRE_LIVWO_HAVE_LIV
-  // `full` stays LiwOdometry under the adaptive policy until FullOdometry switches soundly: on
-  // the wheel corridor clip the radar's information (prepared while the radar is off) entered
-  // the detector and hid D_G, and on `smoke` the camera channel (D_V never set: O_V ≥ 0.42) made
-  // it fail as LIV does (× at s = 13.6 m).
+  // `full` stays LiwOdometry under the adaptive policy until the camera channel is sound: over
+  // FullOdometry it fails on `smoke` at s = 7.5–13.6 m as `base` (LIV) does, while `base` with
+  // the camera switched off completes at 0.027 m — the camera pulls the velocity already in the
+  // clear air before the smoke (docs/vision.md). The detector now reads only the channels that
+  // are on, and on the wheel corridor clip `full` over FullOdometry equals it over LiwOdometry.
   return mode == "livrw" || mode == "all";
 #else
   (void)mode;
@@ -75,23 +79,69 @@ bool uses_radar(const std::string& mode) {
 }
 bool uses_camera(const std::string& mode) { return mode == "base" || uses_full_system(mode); }
 
+bool config_is_bag_preset(const RunOptions& o) {
+  if (o.config.empty()) return false;
+  if (!std::ifstream(o.config)) throw CommandError("--config " + o.config + " cannot be opened", 2);
+  try {
+    return is_sensor_bag_config(o.config);
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("--config: ") + e.what(), 2);
+  }
+}
+
+OdometryFileConfig read_odometry_file(const RunOptions& o, const OdometryFileConfig& base,
+                                      std::vector<std::string>* keys_set) {
+  if (o.config.empty()) return base;
+  const bool preset = config_is_bag_preset(o);
+  try {
+    return load_odometry_config(o.config, base, preset, keys_set);
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("--config: ") + e.what(), 2);
+  }
+}
+
 LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const std::string& mode,
                               const std::optional<RadarConfig>& radar) {
+  // 1. The code defaults; 2. what the calibration and the sensor description say.
   LioConfig c;
   c.imu_noise = cal.imu;
   c.initializer.gravity_m_s2 = cal.gravity_mps2;
   c.lidar.noise.range_sigma_m = cal.noise.lidar_range_m;
   c.lidar.noise.bearing_sigma_deg = cal.noise.lidar_bearing_rad * 180.0 / M_PI;
+  c.wheel.sigma_forward_mps = cal.noise.wheel_speed_mps;
+  c.wheel.sigma_yaw_rate_radps = cal.noise.wheel_yaw_rate_radps;
+  c.radar.noise.range_sigma_m = cal.noise.radar_range_m;
+  c.radar.noise.azimuth_sigma_deg = cal.noise.radar_azimuth_rad * 180.0 / M_PI;
+  c.radar.noise.elevation_sigma_deg = cal.noise.radar_elevation_rad * 180.0 / M_PI;
+  c.radar.doppler_sigma_mps = cal.noise.radar_doppler_mps;
+  if (radar) {
+    c.radar.filter = radar->filter;
+    c.radar.ego_velocity = radar->ego_velocity;
+    c.radar.use_power = !radar->fields.power.empty();
+    c.radar.doppler_sigma_mps = radar->doppler_sigma_mps;
+    c.radar.time_offset_s = radar->time_offset_s;
+  }
+  // 3. The --config file's section `odometry`.
+  OdometryFileConfig base;
+  base.odometry = c;
+  c = read_odometry_file(o, base).odometry;
+  // 4. The CLI flags that were given.
   if (std::isfinite(o.downsample_m)) c.lidar.downsample_voxel_m = o.downsample_m;
   if (o.max_points > 0) c.lidar.max_update_points = o.max_points;
-  c.lidar.min_intensity = o.min_intensity;
+  if (std::isfinite(o.min_intensity)) c.lidar.min_intensity = o.min_intensity;
   if (std::isfinite(o.min_range_m)) c.lidar.min_range_m = o.min_range_m;
-  c.lidar.degeneracy.enabled = !o.plain_update;
-  c.lidar.map_error_common = !o.map_error_independent;
-  c.lidar.map_error_rotation = !o.map_error_offset_only;
-  c.lidar.map_error_correlated = !o.map_error_uncorrelated;
-  c.lidar.map_error_inherit_heading = o.map_error_heading_inherited;
-  c.lidar.map_error_plane_fit = o.map_error_plane_fit;
+  if (o.plain_update) c.lidar.degeneracy.enabled = false;
+  if (o.map_error_independent) c.lidar.map_error_common = false;
+  if (o.map_error_offset_only) c.lidar.map_error_rotation = false;
+  if (o.map_error_uncorrelated) c.lidar.map_error_correlated = false;
+  if (o.map_error_heading_inherited) c.lidar.map_error_inherit_heading = true;
+  if (o.map_error_plane_fit) c.lidar.map_error_plane_fit = true;
+  if (o.wheel_fixed_calibration) c.wheel.estimate_calibration = false;
+  if (o.radar_points_off) {
+    c.radar.insert_into_map = false;
+    c.radar.min_matched_points = std::numeric_limits<int>::max();  // never constrains
+  }
+  // 5. The mode (--mode, or the file's policy.mode when no mode option was given: cmd_run.cpp).
   try {
     c.policy.mode = parse_fusion_mode(mode);
   } catch (const std::invalid_argument& e) {
@@ -108,26 +158,16 @@ LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const
     throw CommandError("--radar-config reads a radar + IMU bag: it needs --mode rio, not " + mode,
                        2);
   }
-  c.wheel.sigma_forward_mps = cal.noise.wheel_speed_mps;
-  c.wheel.sigma_yaw_rate_radps = cal.noise.wheel_yaw_rate_radps;
-  c.wheel.estimate_calibration = !o.wheel_fixed_calibration;
-  c.radar.noise.range_sigma_m = cal.noise.radar_range_m;
-  c.radar.noise.azimuth_sigma_deg = cal.noise.radar_azimuth_rad * 180.0 / M_PI;
-  c.radar.noise.elevation_sigma_deg = cal.noise.radar_elevation_rad * 180.0 / M_PI;
-  c.radar.doppler_sigma_mps = cal.noise.radar_doppler_mps;
-  if (o.radar_points_off) {
-    c.radar.insert_into_map = false;
-    c.radar.min_matched_points = std::numeric_limits<int>::max();  // never constrains
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(std::string("odometry configuration: ") + e.what(), 2);
   }
-  if (radar) {
-    c.radar.filter = radar->filter;
-    c.radar.ego_velocity = radar->ego_velocity;
-    c.radar.use_power = !radar->fields.power.empty();
-    c.radar.doppler_sigma_mps = radar->doppler_sigma_mps;
-    c.radar.time_offset_s = radar->time_offset_s;
-  }
-  c.validate();
   return c;
+}
+
+CameraChannelConfig camera_config_for(const RunOptions& o) {
+  return read_odometry_file(o, OdometryFileConfig{}).camera;
 }
 
 }  // namespace fire_livwo::app

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <fire_livwo/fusion/camera_channel_config.hpp>
 #include <fire_livwo/fusion/lio_config.hpp>
+#include <fire_livwo/io/odometry_config_io.hpp>
 #include <fire_livwo/io/radar_config_io.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
 
@@ -21,18 +23,25 @@ struct RunOptions {
   std::string bag;           ///< bag written by `fire_livwo sim`
   std::string calib;         ///< calibration.yaml (default: beside the bag)
   std::string radar_config;  ///< a driver radar + IMU bag's front-end file (topics, fields, ...)
-  std::string config;        ///< a bag preset (config/presets/*.yaml: topics, layouts, clocks)
+  /// `--config`: a bag preset (config/presets/*.yaml: topics, layouts, clocks; a file with a
+  /// `sensors` section) and / or the odometry configuration (its section `odometry`,
+  /// docs/configuration.md).
+  std::string config;
   std::string mode = "lio";  ///< one mode ...
   std::string modes;         ///< ... or a comma-separated list run on one stream (`--modes`)
   bool all_modes = false;    ///< every available mode (`--all-modes`)
+  /// --mode, --modes or --all-modes was given (else the `--config` file's `policy.mode`, when it
+  /// sets one, is the mode).
+  bool mode_given = false;
+  bool print_config = false;  ///< `--print-config`: print the effective configuration, run nothing
   std::string out;
   double max_time_s = std::numeric_limits<double>::infinity();  ///< stop after this data time
   bool quiet = false;
   FailureCriterion failure;
-  // Odometry overrides (NaN / 0: keep the default).
+  // Odometry overrides (NaN / 0 / false: not given, the file or the default stands).
   double downsample_m = std::numeric_limits<double>::quiet_NaN();
   int max_points = 0;
-  double min_intensity = 0.0;
+  double min_intensity = std::numeric_limits<double>::quiet_NaN();
   double min_range_m = std::numeric_limits<double>::quiet_NaN();
   bool plain_update = false;                 ///< degeneracy-aware update off (the plain update)
   bool map_error_independent = false;        ///< the map's pose term as independent per-point noise
@@ -62,9 +71,26 @@ bool uses_radar(const std::string& mode);
 /// True when the mode reads the camera (`base`: LIV, the paper's FIRE-Base).
 bool uses_camera(const std::string& mode);
 
-/// The odometry configuration of one mode: the calibration's noise, the options' overrides and,
-/// for a driver radar bag, its front-end file. Throws CommandError naming the option.
+/// True when the `--config` file is a bag preset (it has a `sensors` section). Throws
+/// CommandError naming the file when it cannot be read or is not YAML.
+bool config_is_bag_preset(const RunOptions& o);
+
+/// The section `odometry` of the `--config` file read onto `base` (`base` itself without
+/// --config); `keys_set` receives the keys the file sets. A bag preset may hold other sections, an
+/// odometry file only this one. Throws CommandError naming the file, the key and the value.
+OdometryFileConfig read_odometry_file(const RunOptions& o, const OdometryFileConfig& base,
+                                      std::vector<std::string>* keys_set = nullptr);
+
+/// The odometry configuration of one mode, in this order of precedence (later wins): the code
+/// defaults; the calibration's noise (and, for a driver radar bag or a preset with a radar
+/// front end, its filter, estimator and Doppler noise); the `--config` file's `odometry`
+/// section; the explicit CLI flags (--downsample, --plain-update, ...); the mode. Throws
+/// CommandError naming the option.
 LioConfig odometry_config_for(const Calibration& cal, const RunOptions& o, const std::string& mode,
                               const std::optional<RadarConfig>& radar);
+
+/// The camera channel's configuration: the defaults under the `--config` file's
+/// `odometry.camera` section. Throws CommandError as read_odometry_file().
+CameraChannelConfig camera_config_for(const RunOptions& o);
 
 }  // namespace fire_livwo::app

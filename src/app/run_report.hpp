@@ -118,6 +118,8 @@ class RunRecorder {
   const StampedTrajectory& estimate() const { return estimate_; }
   /// True once the failure criterion fired.
   bool failed() const { return failed_; }
+  /// Why it fired ("" when it did not).
+  const std::string& failure_reason() const { return failure_reason_; }
   /// Frames booked.
   std::size_t frames() const { return frames_; }
   /// CPU time of the last frame [ms].

@@ -70,6 +70,7 @@ bool RunSource::next(Measurement& m) {
     }
     return more;
   }
+  if (!radar_bag_) return false;  // fed from outside (for_preset)
   RadarBagItem item;
   while (radar_bag_->next(item)) {
     if (auto* imu = std::get_if<ImuSample>(&item)) {
@@ -113,28 +114,27 @@ void read_truth_beside(const fs::path& bag_path, RunSource& src) {
 }
 }  // namespace
 
-void RunSource::open_preset(RunSource& src, const std::string& bag, const std::string& calib,
-                            const std::string& preset) {
-  const fs::path bag_path(bag);
-  if (!fs::is_regular_file(bag_path)) throw CommandError("--bag " + bag + " does not exist", 2);
-  SensorBagConfig cfg;
-  try {
-    cfg = load_sensor_bag_config(preset);
-  } catch (const std::exception& e) {
-    throw CommandError(std::string("--config: ") + e.what(), 2);
-  }
+void RunSource::apply_preset(RunSource& src, const SensorBagConfig& cfg, const std::string& preset,
+                             const std::string& calib, const std::string& bag,
+                             const std::string& calib_option) {
   fs::path calib_path;
   if (!calib.empty()) {
     calib_path = calib;
   } else if (cfg.calibration == "beside_bag") {
-    calib_path = bag_path.parent_path() / "calibration.yaml";
+    if (bag.empty()) {
+      throw CommandError(preset + ": calibration: beside_bag needs " + calib_option +
+                             " FILE.yaml (there is no bag to look beside)",
+                         2);
+    }
+    calib_path = fs::path(bag).parent_path() / "calibration.yaml";
   } else if (!cfg.calibration.empty()) {
     calib_path = fs::path(preset).parent_path() / cfg.calibration;
   }
   if (!calib_path.empty()) {
     if (!fs::is_regular_file(calib_path)) {
-      throw CommandError(
-          "calibration " + calib_path.string() + " does not exist (give --calib FILE.yaml)", 2);
+      throw CommandError("calibration " + calib_path.string() + " does not exist (give " +
+                             calib_option + " FILE.yaml)",
+                         2);
     }
     src.calibration = load_calibration(calib_path.string());
   }
@@ -145,6 +145,29 @@ void RunSource::open_preset(RunSource& src, const std::string& bag, const std::s
     rc.imu = src.calibration.imu;
     if (cfg.radar->odometry_from_preset) src.radar_config = rc;
   }
+}
+
+RunSource RunSource::for_preset(const SensorBagConfig& preset, const std::string& preset_path,
+                                const std::string& calib, const std::string& calib_option) {
+  RunSource src;
+  src.duration_s = std::numeric_limits<double>::quiet_NaN();
+  apply_preset(src, preset, preset_path, calib, "", calib_option);
+  src.description = "live topics (preset " + preset_path + ")";
+  src.truth.finish();
+  return src;
+}
+
+void RunSource::open_preset(RunSource& src, const std::string& bag, const std::string& calib,
+                            const std::string& preset) {
+  const fs::path bag_path(bag);
+  if (!fs::is_regular_file(bag_path)) throw CommandError("--bag " + bag + " does not exist", 2);
+  SensorBagConfig cfg;
+  try {
+    cfg = load_sensor_bag_config(preset);
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("--config: ") + e.what(), 2);
+  }
+  apply_preset(src, cfg, preset, calib, bag, "--calib");
   try {
     src.sensor_bag_ = std::make_unique<SensorBagReader>(bag_path.string(), cfg);
   } catch (const std::exception& e) {

@@ -56,6 +56,14 @@ class RunSource {
                         const std::string& calib, SimulatedSensors sensors = {},
                         const std::string& radar_config = "", const std::string& preset = "");
 
+  /// A source fed from outside (the ROS node, src/ros): the calibration, the radar front end
+  /// and the IMU noise of `preset` (loaded from the file `preset_path`) as open() takes them for
+  /// `--config`, with `calib` naming the calibration option (e.g. "~calib") in errors; no reader
+  /// (next() returns false), no ground truth. A preset whose calibration is `beside_bag` needs
+  /// `calib`. Throws CommandError naming the option and the file.
+  static RunSource for_preset(const SensorBagConfig& preset, const std::string& preset_path,
+                              const std::string& calib, const std::string& calib_option);
+
   /// The next measurement in time order; false at the end. A driver radar cloud that does not
   /// decode is skipped, counted and its first problem kept (radar_problems()).
   bool next(Measurement& m);
@@ -95,6 +103,9 @@ class RunSource {
   void update_preset_radar_report();
   static void open_preset(RunSource& src, const std::string& bag, const std::string& calib,
                           const std::string& preset);
+  static void apply_preset(RunSource& src, const SensorBagConfig& cfg, const std::string& preset,
+                           const std::string& calib, const std::string& bag,
+                           const std::string& calib_option);
   std::size_t radar_rejected_ = 0;
   std::string radar_problem_;
 };

@@ -7,7 +7,7 @@ if(NOT FIRE_LIVWO_HAVE_YAML_CPP)
 endif()
 
 set(FIRE_LIVWO_IO_SOURCES tum_io.cpp csv_io.cpp calibration_io.cpp radar_config_io.cpp
-    sensor_bag_config_io.cpp)
+    sensor_bag_config_io.cpp odometry_config_io.cpp)
 set(FIRE_LIVWO_IO_BAG OFF)
 if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   # The message packages are header-only; their catkin configs need genmsg, so look for the
@@ -33,7 +33,8 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
 endif()
 if(FIRE_LIVWO_IO_BAG)
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_structure.cpp bag_codec.cpp bag_reader.cpp bag_writer.cpp
-       radar_bag_reader.cpp message_decoders.cpp sensor_bag_reader.cpp)
+       radar_bag_reader.cpp message_decoders.cpp sensor_message_router.cpp
+       sensor_bag_reader.cpp)
 else()
   message(STATUS "fire_livwo: io without ROS bags (needs rosbag_storage, roslz4, bzip2 and the sensor_msgs, nav_msgs, std_msgs headers)")
   list(APPEND FIRE_LIVWO_IO_SOURCES bag_io_unavailable.cpp)
@@ -42,6 +43,15 @@ endif()
 fire_livwo_add_module(io SOURCES ${FIRE_LIVWO_IO_SOURCES} DEPENDS fire_livwo::sensors fire_livwo::radar
                       PACKAGES "yaml-cpp")
 target_link_libraries(fire_livwo_io PRIVATE yaml-cpp)
+# The odometry configuration file (odometry_config_io.cpp) holds the keys of the LiDAR, radar,
+# map and detector configurations (header-only) and of the camera channel, whose validation
+# needs the visual degeneracy detector (compiled with OpenCV): without it the camera keys are
+# read and range-checked but not validated together.
+target_link_libraries(fire_livwo_io PUBLIC fire_livwo::map fire_livwo::detect)
+if(TARGET fire_livwo::detect_visual)
+  target_link_libraries(fire_livwo_io PRIVATE fire_livwo::detect_visual)
+  target_compile_definitions(fire_livwo_io PRIVATE FIRE_LIVWO_IO_HAVE_CAMERA_CONFIG=1)
+endif()
 # The camera decoders demosaic Bayer images and decode CompressedImage (JPEG, PNG) with OpenCV;
 # without it those encodings are refused with a message saying so.
 set(FIRE_LIVWO_IO_OPENCV OFF CACHE INTERNAL "io decodes Bayer and compressed images (OpenCV)")

@@ -182,6 +182,7 @@ SensorBagConfig read(const YAML::Node& node, const std::string& source) {
     c.wheel = read_wheel(m);
   }
   s.finish();
+  root.optional("odometry");  // the odometry's configuration: load_odometry_config() reads it
   root.finish();
   if (!c.imu && !c.lidar && !c.radar && !c.camera && !c.wheel) {
     io_detail::yaml_fail(source, "sensors", "{}",

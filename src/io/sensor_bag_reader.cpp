@@ -1,213 +1,46 @@
 // A bag's configured sensors, decoded and sorted by stamp (sensor_bag_reader.hpp): structure
-// check (bag_structure.hpp) -> rosbag view over the configured topics -> type check -> byte
-// decoders (message_decoders.hpp) -> clock (header / record, offset, trigger) -> stamp checks
-// -> re-sorting window -> measurements.
+// check (bag_structure.hpp) -> rosbag view over the configured topics -> SensorMessageRouter
+// (type check, byte decoders, clock, stamp checks, re-sorting window) -> measurements.
 #include <fire_livwo/io/sensor_bag_reader.hpp>
 
-#include <cmath>
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
-#include <geometry_msgs/TwistStamped.h>
-#include <geometry_msgs/TwistWithCovarianceStamped.h>
-#include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <sensor_msgs/CompressedImage.h>
-#include <sensor_msgs/Image.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/PointCloud.h>
-#include <sensor_msgs/PointCloud2.h>
-#include <std_msgs/Float64.h>
-#include <std_msgs/Header.h>
 
-#include <fire_livwo/core/detail/escape.hpp>
-#include <fire_livwo/radar/radar_cloud_decoder.hpp>
+#include <fire_livwo/io/sensor_message_router.hpp>
 
 #include "bag_codec.hpp"
 #include "bag_structure.hpp"
-#include "livox_custom_msg.hpp"
-#include "text_util.hpp"
 
 namespace fire_livwo {
-namespace {
 
-using detail::escape_bytes;
-using io_detail::format_double;
 using io_detail::time_key;
-using io_detail::to_seconds;
-
-constexpr std::size_t kMaxProblems = 20;
-constexpr long long kRealTimeNs = 1000000000LL;  // a record time past 1 s is a real clock
-
-/// What a topic is for.
-enum class Role {
-  kImu,
-  kLidar,
-  kRadar,
-  kCamera,
-  kWheel,
-  kWheelLeft,
-  kWheelRight,
-  kTrigger,
-  kExposure
-};
-
-/// The ROS type a topic must hold.
-struct RosType {
-  std::string datatype;
-  std::string md5;
-};
-
-template <typename Msg>
-RosType ros_type() {
-  return {ros::message_traits::datatype<Msg>(), ros::message_traits::md5sum<Msg>()};
-}
-
-/// One configured topic.
-struct Route {
-  Role role = Role::kImu;
-  int sensor = 0;  // index into SensorBagReport::sensors
-  RosType type;
-  SensorClock clock;
-};
-
-/// Order of the re-sorting queue: stamp [ns], sensor kind, arrival.
-using PendingKey = std::tuple<long long, int, std::uint64_t>;
-
-struct Pending {
-  Measurement m;
-  int sensor = 0;
-  std::shared_ptr<PointCloudMessage> cloud;  // radar, with keep_radar_clouds
-};
-
-/// One side of a left/right wheel pair waiting for the other.
-struct WheelSide {
-  bool have = false;
-  long long ns = 0;
-  double t = 0.0;
-  double v = 0.0;
-};
-
-long long ns_of(double t) { return std::llround(t * 1e9); }
-
-}  // namespace
 
 struct SensorBagReader::Impl {
+  Impl(SensorBagConfig config, SensorBagReaderOptions options)
+      : router(std::move(config), SensorMessageRouterOptions{options.keep_radar_clouds, -1.0}) {}
   std::string path;
-  SensorBagConfig cfg;
-  SensorBagReaderOptions options;
-  SensorBagReport report;
+  SensorMessageRouter router;
   rosbag::Bag bag;
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
   bool source_done = false;
   io_detail::DamagedMessages damaged;
-  std::map<std::string, Route> routes;
-  std::map<long long, double> exposures;  // record time [ns] → exposure [s]
-  std::map<PendingKey, Pending> queue;
-  std::uint64_t seq = 0;
-  long long window_ns = 0;
-  long long newest_ns = std::numeric_limits<long long>::min();
-  long long last_emitted_ns = std::numeric_limits<long long>::min();
-  std::map<std::string, long long> last_on_topic;
-  bool trigger_pending = false;
-  double trigger_stamp = 0.0;
-  double trigger_record = -std::numeric_limits<double>::infinity();
-  WheelSide left, right;
-  PointCloudMessage last_cloud;
 
-  void problem(const std::string& topic, double record, const std::string& why) {
-    if (report.problems.size() < kMaxProblems) {
-      report.problems.push_back("topic '" + escape_bytes(topic) + "' record time " +
-                                format_double(record) + " s: " + why);
-    }
-  }
-  int add_sensor(const std::string& name, const std::string& topic) {
-    SensorReport r;
-    r.sensor = name;
-    r.topic = topic;
-    report.sensors.push_back(r);
-    return static_cast<int>(report.sensors.size()) - 1;
-  }
-  void route(const std::string& topic, Role role, int sensor, RosType type, SensorClock clock) {
-    if (topic.empty()) return;
-    if (routes.count(topic) != 0) {
-      throw std::invalid_argument(cfg.source + ": topic '" + topic +
-                                  "' is configured for two sensors");
-    }
-    routes[topic] = Route{role, sensor, std::move(type), clock};
-  }
-  void build_routes();
   void check_topics();
   void read_exposures();
   void read_one();
-  void handle(const rosbag::MessageInstance& mi, const Route& r);
-  void enqueue(const std::string& topic, const Route& r, double stamp, double record,
-               Measurement&& m, std::shared_ptr<PointCloudMessage> cloud = nullptr);
-  void pair_wheel(const std::string& topic, const Route& r, double stamp, double record, double v);
-  bool release(Measurement& m);
+  /// Hands one message of a configured topic to the router (or rejects it when its chunk is
+  /// damaged).
+  void route(const rosbag::MessageInstance& mi);
 };
-
-void SensorBagReader::Impl::build_routes() {
-  const SensorBagConfig& c = cfg;
-  if (c.imu) {
-    const int i = add_sensor("imu", c.imu->topic);
-    route(c.imu->topic, Role::kImu, i, ros_type<sensor_msgs::Imu>(), c.imu->clock);
-  }
-  if (c.lidar) {
-    const int i = add_sensor("lidar", c.lidar->topic);
-    route(c.lidar->topic, Role::kLidar, i,
-          c.lidar->type == LidarMessageType::kPointCloud2 ? ros_type<sensor_msgs::PointCloud2>()
-                                                          : ros_type<io_detail::livox::CustomMsg>(),
-          c.lidar->clock);
-  }
-  if (c.radar) {
-    const RadarBagOptions& b = c.radar->front_end.bag;
-    const int i = add_sensor("radar", b.radar_topic);
-    route(b.radar_topic, Role::kRadar, i,
-          c.radar->type == RadarMessageType::kPointCloud2 ? ros_type<sensor_msgs::PointCloud2>()
-                                                          : ros_type<sensor_msgs::PointCloud>(),
-          c.radar->clock);
-    route(b.trigger_topic, Role::kTrigger, i, ros_type<std_msgs::Header>(), c.radar->clock);
-  }
-  if (c.camera) {
-    const int i = add_sensor("camera", c.camera->topic);
-    route(c.camera->topic, Role::kCamera, i,
-          c.camera->type == CameraMessageType::kImage ? ros_type<sensor_msgs::Image>()
-                                                      : ros_type<sensor_msgs::CompressedImage>(),
-          c.camera->clock);
-    route(c.camera->exposure_topic, Role::kExposure, i, ros_type<std_msgs::Float64>(),
-          c.camera->clock);
-  }
-  if (c.wheel) {
-    const WheelTopicConfig& w = *c.wheel;
-    if (w.type == WheelSource::kLeftRight) {
-      if (!(w.track_width_m > 0.0)) {
-        throw std::invalid_argument(cfg.source + ": sensors.wheel.track_width_m = " +
-                                    format_double(w.track_width_m) + ": must be > 0");
-      }
-      const int i = add_sensor("wheel", w.left_topic + " + " + w.right_topic);
-      route(w.left_topic, Role::kWheelLeft, i, ros_type<geometry_msgs::TwistStamped>(), w.clock);
-      route(w.right_topic, Role::kWheelRight, i, ros_type<geometry_msgs::TwistStamped>(), w.clock);
-    } else {
-      const int i = add_sensor("wheel", w.topic);
-      const RosType t = w.type == WheelSource::kOdometry ? ros_type<nav_msgs::Odometry>()
-                        : w.type == WheelSource::kTwistStamped
-                            ? ros_type<geometry_msgs::TwistStamped>()
-                            : ros_type<geometry_msgs::TwistWithCovarianceStamped>();
-      route(w.topic, Role::kWheel, i, t, w.clock);
-    }
-  }
-  if (report.sensors.empty()) throw std::invalid_argument(cfg.source + ": no sensor configured");
-}
 
 /// Marks each sensor available when its main topic(s) are in the bag; a topic holding another
 /// type than configured is an error.
@@ -215,236 +48,30 @@ void SensorBagReader::Impl::check_topics() {
   rosbag::View all(bag);
   std::map<std::string, std::string> types;  // topic → datatype in the bag
   for (const rosbag::ConnectionInfo* ci : all.getConnections()) types[ci->topic] = ci->datatype;
-  std::vector<int> present(report.sensors.size(), 0), needed(report.sensors.size(), 0);
-  for (const auto& [topic, r] : routes) {
-    const bool main = r.role != Role::kTrigger && r.role != Role::kExposure;
-    if (main) ++needed[static_cast<std::size_t>(r.sensor)];
-    const auto t = types.find(topic);
-    if (t == types.end()) continue;
-    if (t->second != r.type.datatype) {
-      throw std::invalid_argument("ROS bag '" + path + "': topic '" + topic + "' holds " +
-                                  escape_bytes(t->second) + ", but " + cfg.source +
-                                  " configures it as " + r.type.datatype);
-    }
-    if (main) {
-      ++present[static_cast<std::size_t>(r.sensor)];
-      report.sensors[static_cast<std::size_t>(r.sensor)].bag_type = t->second;
-    }
-  }
-  for (std::size_t i = 0; i < report.sensors.size(); ++i) {
-    report.sensors[i].available = present[i] == needed[i];
-  }
+  router.check_types(types, "ROS bag '" + path + "'");
 }
 
-void SensorBagReader::Impl::read_exposures() {
-  if (!cfg.camera || cfg.camera->exposure_topic.empty()) return;
-  rosbag::View v(bag, rosbag::TopicQuery(cfg.camera->exposure_topic));
-  for (const rosbag::MessageInstance& mi : v) {
-    if (damaged.count({mi.getTopic(), time_key(mi.getTime())})) continue;
-    if (mi.getMD5Sum() != ros::message_traits::md5sum<std_msgs::Float64>()) continue;
-    std::vector<std::uint8_t> raw(mi.size());
-    ros::serialization::OStream out(raw.data(), static_cast<std::uint32_t>(raw.size()));
-    mi.write(out);
-    try {
-      exposures[time_key(mi.getTime())] = decode_float64(raw.data(), raw.size());
-      ++report.exposures;
-    } catch (const std::invalid_argument& e) {
-      problem(mi.getTopic(), to_seconds(mi.getTime()), e.what());
-    }
-  }
-}
-
-/// Queues a decoded measurement after the stamp checks (zero handled by the caller).
-void SensorBagReader::Impl::enqueue(const std::string& topic, const Route& r, double stamp,
-                                    double record, Measurement&& m,
-                                    std::shared_ptr<PointCloudMessage> cloud) {
-  SensorReport& s = report.sensors[static_cast<std::size_t>(r.sensor)];
-  const long long key = ns_of(stamp);
-  const auto last = last_on_topic.find(topic);
-  if (last != last_on_topic.end() && key < last->second) {
-    ++s.backwards;
-    problem(topic, record,
-            "stamp " + format_double(stamp) + " s is before the previous message's (" +
-                format_double(static_cast<double>(last->second) / 1e9) + " s)");
-    return;
-  }
-  last_on_topic[topic] = key;
-  newest_ns = std::max(newest_ns, key);
-  queue.emplace(PendingKey{key, static_cast<int>(m.index()), seq++},
-                Pending{std::move(m), r.sensor, std::move(cloud)});
-}
-
-void SensorBagReader::Impl::pair_wheel(const std::string& topic, const Route& r, double stamp,
-                                       double record, double v) {
-  SensorReport& s = report.sensors[static_cast<std::size_t>(r.sensor)];
-  const long long key = ns_of(stamp);
-  const auto last = last_on_topic.find(topic);
-  if (last != last_on_topic.end() && key < last->second) {
-    ++s.backwards;
-    problem(topic, record, "stamp " + format_double(stamp) + " s is before the previous one");
-    return;
-  }
-  last_on_topic[topic] = key;
-  WheelSide& mine = r.role == Role::kWheelLeft ? left : right;
-  WheelSide& other = r.role == Role::kWheelLeft ? right : left;
-  const long long max_dt = ns_of(cfg.wheel->pair_max_dt_s);
-  if (mine.have) ++s.unpaired;  // the previous one of this side found no partner
-  mine = WheelSide{true, key, stamp, v};
-  if (other.have && other.ns < key - max_dt) {  // too old to pair with anything
-    ++s.unpaired;
-    other.have = false;
-  }
-  if (!other.have) return;
-  const double t = 0.5 * (left.t + right.t);
-  WheelTwist w = combine_wheel_pair(t, left.v, right.v, cfg.wheel->track_width_m);
-  left.have = right.have = false;
-  const long long k = ns_of(t);
-  newest_ns = std::max(newest_ns, k);
-  queue.emplace(PendingKey{k, static_cast<int>(SensorKind::kWheel), seq++},
-                Pending{Measurement(std::move(w)), r.sensor, nullptr});
-}
-
-/// Decodes one message of a configured topic and queues what it gives.
-void SensorBagReader::Impl::handle(const rosbag::MessageInstance& mi, const Route& r) {
-  const std::string topic = mi.getTopic();
-  const ros::Time record_time = mi.getTime();
-  const double record = to_seconds(record_time);
-  SensorReport& s = report.sensors[static_cast<std::size_t>(r.sensor)];
-  const bool aux = r.role == Role::kTrigger || r.role == Role::kExposure;
-  if (!aux) ++s.messages;
-  const std::string what =
-      "topic '" + escape_bytes(topic) + "' record time " + format_double(record) + " s";
-  auto malformed = [&](const std::string& why) {
-    ++s.malformed;
-    problem(topic, record, why);
-  };
-  const auto bad = damaged.find({topic, time_key(record_time)});
-  if (bad != damaged.end()) return malformed(bad->second);
-  if (mi.getDataType() != r.type.datatype) {
-    return malformed("message type '" + escape_bytes(mi.getDataType()) + "', expected '" +
-                     r.type.datatype + "'");
-  }
-  if (mi.getMD5Sum() != r.type.md5) {
-    return malformed("message definition (md5sum " + escape_bytes(mi.getMD5Sum()) +
-                     ") differs from " + r.type.datatype + "'s (" + r.type.md5 + ")");
-  }
+void SensorBagReader::Impl::route(const rosbag::MessageInstance& mi) {
+  const std::string& topic = mi.getTopic();
+  const long long key = time_key(mi.getTime());
+  const auto bad = damaged.find({topic, key});
+  if (bad != damaged.end()) return router.reject(topic, key, bad->second);
   std::vector<std::uint8_t> raw(mi.size());
   {
     ros::serialization::OStream out(raw.data(), static_cast<std::uint32_t>(raw.size()));
     mi.write(out);
   }
-  const std::uint8_t* d = raw.data();
-  const std::size_t n = raw.size();
-  const bool header_clock = r.clock.stamp == StampSource::kHeader;
-  // The stamp of a message whose header stamp is `header` [s]; false (counted) when unset.
-  auto resolve = [&](double header, double& stamp) {
-    if (header_clock && header == 0.0 && time_key(record_time) > kRealTimeNs) {
-      ++s.zero_stamp;
-      problem(topic, record,
-              "header stamp is zero: the driver left it unset (not placed at t = 0)");
-      return false;
-    }
-    stamp = (header_clock ? header : record) + r.clock.time_offset_s;
-    return true;
-  };
-  try {
-    double stamp = 0.0;
-    switch (r.role) {
-      case Role::kImu: {
-        ImuSample x = decode_imu(d, n, cfg.imu->decode, what);
-        if (!resolve(x.t, stamp)) return;
-        x.t = stamp;
-        return enqueue(topic, r, stamp, record, Measurement(std::move(x)));
-      }
-      case Role::kLidar: {
-        LidarScan scan;
-        if (cfg.lidar->type == LidarMessageType::kLivoxCustomMsg) {
-          decode_livox_custom_msg(d, n, scan, what);
-          if (!resolve(scan.t, stamp)) return;
-          scan.t = stamp;
-        } else {
-          PointCloudMessage c = decode_pointcloud2(d, n, what);
-          if (!resolve(c.header_stamp, stamp)) return;
-          c.t = stamp;
-          c.record_time = record;
-          decode_lidar_cloud(c, cfg.lidar->format, scan, what);
-        }
-        return enqueue(topic, r, scan.t, record, Measurement(std::move(scan)));
-      }
-      case Role::kRadar: {
-        auto c = std::make_shared<PointCloudMessage>(
-            cfg.radar->type == RadarMessageType::kPointCloud2 ? decode_pointcloud2(d, n, what)
-                                                              : decode_pointcloud_v1(d, n, what));
-        c->record_time = record;
-        const RadarBagOptions& b = cfg.radar->front_end.bag;
-        if (!b.trigger_topic.empty()) {
-          if (!trigger_pending || record - trigger_record > b.trigger_max_age_s) {
-            ++s.no_trigger;
-            problem(topic, record,
-                    "no unused trigger on '" + b.trigger_topic + "' within " +
-                        format_double(b.trigger_max_age_s) + " s before the scan");
-            return;
-          }
-          trigger_pending = false;
-          stamp = trigger_stamp + r.clock.time_offset_s;
-        } else if (!resolve(c->header_stamp, stamp)) {
-          return;
-        }
-        c->t = stamp;
-        RadarScan scan;
-        decode_radar_cloud(*c, cfg.radar->front_end.fields, scan, what);
-        if (const PointFieldInfo* fl = c->field("label")) {  // simulator ground truth
-          for (std::size_t i = 0; i < scan.points.size(); ++i) {
-            const double v = c->value(c->point(i), *fl);
-            scan.points[i].label = v >= 0.0 && v <= 255.0 ? static_cast<std::uint8_t>(v) : 0;
-          }
-        }
-        if (!options.keep_radar_clouds) c.reset();
-        return enqueue(topic, r, stamp, record, Measurement(std::move(scan)), std::move(c));
-      }
-      case Role::kCamera: {
-        Image img;
-        if (cfg.camera->type == CameraMessageType::kImage) {
-          decode_image(d, n, cfg.camera->decode, img, what);
-        } else {
-          decode_compressed_image(d, n, cfg.camera->decode, img, what);
-        }
-        if (!resolve(img.t, stamp)) return;
-        img.t = stamp;
-        const auto e = exposures.find(time_key(record_time));
-        img.exposure_s = e == exposures.end() ? 0.0 : e->second;
-        return enqueue(topic, r, stamp, record, Measurement(std::move(img)));
-      }
-      case Role::kWheel: {
-        const WheelTopicConfig& w = *cfg.wheel;
-        const WheelMessageType type = w.type == WheelSource::kOdometry ? WheelMessageType::kOdometry
-                                      : w.type == WheelSource::kTwistStamped
-                                          ? WheelMessageType::kTwistStamped
-                                          : WheelMessageType::kTwistWithCovarianceStamped;
-        WheelTwist x = decode_wheel_twist(d, n, type, w.yaw_rate, what);
-        if (!resolve(x.t, stamp)) return;
-        x.t = stamp;
-        return enqueue(topic, r, stamp, record, Measurement(std::move(x)));
-      }
-      case Role::kWheelLeft:
-      case Role::kWheelRight: {
-        const WheelTwist x = decode_wheel_speed(d, n, what);
-        if (!resolve(x.t, stamp)) return;
-        return pair_wheel(topic, r, stamp, record, x.v_W.x());
-      }
-      case Role::kTrigger: {
-        const double h = decode_header_stamp(d, n, what);
-        ++report.triggers;
-        trigger_pending = true;
-        trigger_stamp = header_clock ? h : record;
-        trigger_record = record;
-        return;
-      }
-      case Role::kExposure:
-        return;  // read up front (read_exposures)
-    }
-  } catch (const std::invalid_argument& e) {
-    malformed(e.what());
+  router.push(topic, mi.getDataType(), mi.getMD5Sum(), raw.data(), raw.size(), key);
+}
+
+/// Exposures first: an image takes the exposure recorded at its own record time.
+void SensorBagReader::Impl::read_exposures() {
+  const SensorBagConfig& cfg = router.config();
+  if (!cfg.camera || cfg.camera->exposure_topic.empty()) return;
+  rosbag::View v(bag, rosbag::TopicQuery(cfg.camera->exposure_topic));
+  for (const rosbag::MessageInstance& mi : v) {
+    if (damaged.count({mi.getTopic(), time_key(mi.getTime())})) continue;
+    route(mi);
   }
 }
 
@@ -455,66 +82,26 @@ void SensorBagReader::Impl::read_one() {
       return;
     }
     const rosbag::MessageInstance& mi = *it;
-    const auto r = routes.find(mi.getTopic());
-    if (r != routes.end()) handle(mi, r->second);
+    if (router.find(mi.getTopic()) != nullptr) route(mi);
     ++it;
   } catch (const std::exception& e) {
-    problem("<bag>", 0.0, std::string("reading stopped: ") + e.what());
+    router.note_problem("<bag>", 0.0, std::string("reading stopped: ") + e.what());
     source_done = true;
   } catch (...) {
-    problem("<bag>", 0.0, "reading stopped: unknown error");
+    router.note_problem("<bag>", 0.0, "reading stopped: unknown error");
     source_done = true;
   }
-}
-
-/// Moves the oldest queued measurement into `m` once nothing earlier can still arrive.
-bool SensorBagReader::Impl::release(Measurement& m) {
-  while (!queue.empty() &&
-         (source_done || std::get<0>(queue.begin()->first) + window_ns <= newest_ns)) {
-    auto node = queue.extract(queue.begin());
-    Pending& p = node.mapped();
-    SensorReport& s = report.sensors[static_cast<std::size_t>(p.sensor)];
-    const long long key = std::get<0>(node.key());
-    if (key < last_emitted_ns) {
-      ++s.out_of_window;
-      if (report.problems.size() < kMaxProblems) {
-        report.problems.push_back("topic '" + escape_bytes(s.topic) + "' stamp " +
-                                  format_double(stamp_of(p.m)) + " s: more than " +
-                                  format_double(cfg.reorder_window_s) +
-                                  " s out of order (reorder_window_s): dropped");
-      }
-      continue;
-    }
-    last_emitted_ns = key;
-    ++s.measurements;
-    if (p.cloud) {
-      last_cloud = std::move(*p.cloud);
-    } else if (options.keep_radar_clouds && m.index() == 2) {
-      last_cloud = PointCloudMessage{};
-    }
-    m = std::move(p.m);
-    return true;
-  }
-  return false;
 }
 
 SensorBagReader::SensorBagReader(const std::string& path, SensorBagConfig config,
                                  SensorBagReaderOptions options)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(std::move(config), options)) {
   Impl& s = *impl_;
   s.path = path;
-  s.cfg = std::move(config);
-  s.options = options;
-  if (!(s.cfg.reorder_window_s >= 0.0) || !std::isfinite(s.cfg.reorder_window_s)) {
-    throw std::invalid_argument(s.cfg.source + ": reorder_window_s = " +
-                                format_double(s.cfg.reorder_window_s) + ": must be >= 0");
-  }
-  s.window_ns = ns_of(s.cfg.reorder_window_s);
-  s.build_routes();
   s.damaged = io_detail::check_bag_structure(path);  // throws when unsafe to read
   std::vector<std::string> topics;
-  for (const auto& [topic, r] : s.routes) {
-    if (r.role != Role::kExposure) topics.push_back(topic);
+  for (const RoutedTopic& t : s.router.topics()) {
+    if (!t.exposure) topics.push_back(t.topic);
   }
   try {
     s.bag.open(path, rosbag::bagmode::Read);
@@ -538,16 +125,18 @@ SensorBagReader::~SensorBagReader() = default;
 bool SensorBagReader::next(Measurement& m) {
   Impl& s = *impl_;
   for (;;) {
-    if (s.release(m)) return true;
+    if (s.router.next(m, s.source_done)) return true;
     if (s.source_done) return false;
     s.read_one();
   }
 }
 
-const PointCloudMessage& SensorBagReader::last_radar_cloud() const { return impl_->last_cloud; }
+const PointCloudMessage& SensorBagReader::last_radar_cloud() const {
+  return impl_->router.last_radar_cloud();
+}
 
-const SensorBagReport& SensorBagReader::report() const { return impl_->report; }
+const SensorBagReport& SensorBagReader::report() const { return impl_->router.report(); }
 
-const SensorBagConfig& SensorBagReader::config() const { return impl_->cfg; }
+const SensorBagConfig& SensorBagReader::config() const { return impl_->router.config(); }
 
 }  // namespace fire_livwo

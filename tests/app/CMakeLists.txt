@@ -22,6 +22,25 @@ if(FIRE_LIVWO_HAVE_OPENCV AND TARGET fire_livwo::sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_figures.cmake)
 endif()
 
+# run --config FILE.yaml: the odometry's configuration file on 7 s of the LIO clip (the shipped
+# defaults change nothing, a key and policy.mode change the run, the camera keys reach `base`,
+# flags override the file, bad keys and values are named).
+if(TARGET fire_livwo::sim)
+  set(camera_scenario "")  # and the bag preset
+  if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
+    set(camera_scenario -DCAMERA_SCENARIO=${PROJECT_SOURCE_DIR}/tests/fusion/data/liv_tunnel.yaml)
+  endif()
+  if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
+    list(APPEND camera_scenario -DPRESET=${PROJECT_SOURCE_DIR}/config/presets/simulator.yaml)
+  endif()
+  add_test(NAME cli_run_odometry_config
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                   -DSCENARIO=${PROJECT_SOURCE_DIR}/tests/fusion/data/lio_tunnel.yaml
+                   -DSHIPPED=${PROJECT_SOURCE_DIR}/config/odometry.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_config ${camera_scenario}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_config.cmake)
+endif()
+
 # eval: the estimate drifts 1 mm/s along x, so at the control points (t = 2, 7, ..., 97 s) the
 # error is 1 mm·t: AvgErr = 0.0495 m, final error 0.100 m over 50.5 m.
 add_test(NAME cli_eval_scores_a_trajectory

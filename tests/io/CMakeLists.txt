@@ -2,6 +2,13 @@ if(NOT TARGET fire_livwo::io)
   return()
 endif()
 fire_livwo_add_test(test_io_file_formats SOURCES test_file_formats.cpp LIBS fire_livwo::io)
+# The odometry configuration file: config/odometry.yaml and the key table of
+# docs/configuration.md are checked against the code (FIRE_LIVWO_UPDATE_CONFIG_DOCS=1 rewrites them).
+fire_livwo_add_test(test_io_odometry_config SOURCES test_odometry_config_io.cpp
+                    LIBS fire_livwo::io yaml-cpp)
+if(TARGET fire_livwo::detect_visual)
+  target_compile_definitions(test_io_odometry_config PRIVATE FIRE_LIVWO_TEST_CAMERA_VALIDATE=1)
+endif()
 if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND TARGET fire_livwo::sim)
   # The test writes hand-made bags (other drivers' layouts, damaged messages) with rosbag itself.
   fire_livwo_add_test(test_io_bag SOURCES test_bag_io.cpp LIBS fire_livwo::io fire_livwo::sim)
@@ -23,7 +30,11 @@ if(FIRE_LIVWO_HAVE_ROSBAG_STORAGE AND FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR AND FIRE_L
                       LIBS fire_livwo::io opencv_core opencv_imgcodecs)
   fire_livwo_add_test(test_io_sensor_bag_reader SOURCES test_sensor_bag_reader.cpp
                       LIBS fire_livwo::io fire_livwo::radar)
-  foreach(t IN ITEMS test_io_message_decoders test_io_sensor_bag_reader)
+  # The topic routing as a live subscriber uses it (the ROS node).
+  fire_livwo_add_test(test_io_sensor_message_router SOURCES test_sensor_message_router.cpp
+                      LIBS fire_livwo::io)
+  foreach(t IN ITEMS test_io_message_decoders test_io_sensor_bag_reader
+                     test_io_sensor_message_router)
     target_include_directories(${t} PRIVATE "${PROJECT_SOURCE_DIR}/src/io")
     target_include_directories(${t} SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
                                "${FIRE_LIVWO_ROS_MSGS_INCLUDE_DIR}" ${OpenCV_INCLUDE_DIRS})

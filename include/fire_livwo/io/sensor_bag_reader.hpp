@@ -12,7 +12,9 @@
 /// driver that leaves it unset) unless a trigger stamps the scan; a stamp before the previous
 /// one of the same topic; a message more than the window out of order. A configured sensor
 /// whose topic is not in the bag is unavailable (SensorReport::available), not an error.
-/// Damaged bags are checked before librosbag-storage reads them, as by BagReader.
+/// Damaged bags are checked before librosbag-storage reads them, as by BagReader. The routing
+/// itself (types, decoding, clock, stamp checks, window) is SensorMessageRouter's
+/// (sensor_message_router.hpp), which live subscribers share.
 
 #include <cstddef>
 #include <memory>
@@ -20,41 +22,11 @@
 #include <vector>
 
 #include <fire_livwo/io/sensor_bag_config.hpp>
+#include <fire_livwo/io/sensor_message_router.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 #include <fire_livwo/sensors/point_cloud_message.hpp>
 
 namespace fire_livwo {
-
-/// What one configured sensor (or one of its auxiliary topics) gave.
-struct SensorReport {
-  std::string sensor;             ///< "imu", "lidar", "radar", "camera", "wheel"
-  std::string topic;              ///< its topic (a left/right pair: "LEFT + RIGHT")
-  bool available = false;         ///< the topic (both topics of a pair) is in the bag
-  std::string bag_type;           ///< the message type the bag records on it ("" if absent)
-  std::size_t messages = 0;       ///< messages read on the topic(s)
-  std::size_t measurements = 0;   ///< measurements returned
-  std::size_t malformed = 0;      ///< did not decode (type, definition, layout, values)
-  std::size_t zero_stamp = 0;     ///< header stamp zero (and no trigger)
-  std::size_t no_trigger = 0;     ///< radar: no unused trigger within trigger_max_age_s
-  std::size_t backwards = 0;      ///< stamped before the previous message of the topic
-  std::size_t out_of_window = 0;  ///< more than reorder_window_s out of order
-  std::size_t unpaired = 0;       ///< left/right wheel: a side without a partner in time
-};
-
-/// Counts and problems of a SensorBagReader.
-struct SensorBagReport {
-  std::vector<SensorReport> sensors;  ///< one per configured sensor, in the order of Measurement
-  std::size_t triggers = 0;           ///< trigger messages read
-  std::size_t exposures = 0;          ///< exposure messages read
-  std::vector<std::string> problems;  ///< the first 20 problems
-  /// The report of `sensor` ("imu", ...), or nullptr when it is not configured.
-  [[nodiscard]] const SensorReport* find(const std::string& sensor) const {
-    for (const auto& s : sensors) {
-      if (s.sensor == sensor) return &s;
-    }
-    return nullptr;
-  }
-};
 
 /// Options of a SensorBagReader beyond the preset.
 struct SensorBagReaderOptions {
