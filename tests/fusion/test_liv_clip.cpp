@@ -130,7 +130,9 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   EXPECT_GT(b.o_v_frames, b.frames * 8 / 10);
   EXPECT_GT(b.camera_updates, 0u);
   EXPECT_GT(b.patches_mean, 20.0);
-  EXPECT_GT(b.o_v_min, 0.6);
+  // Clear: no false D_V (threshold 0.4). The camera channel's local airlight (docs/detect.md)
+  // reads the clear tunnel lower than the global one did (measured min 0.537, was > 0.6).
+  EXPECT_GT(b.o_v_min, 0.45);
   EXPECT_LE(b.o_v_max, 1.0);
   EXPECT_EQ(liv.camera().stats().bad_images, 0u);
   EXPECT_GT(liv.camera().map_stats().points_created, 100u);
