@@ -25,13 +25,11 @@ const std::vector<std::string>& available_modes() {
   return modes;
 }
 
-namespace {
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const std::string& m : v) s += (s.empty() ? "" : ", ") + m;
   return s;
 }
-}  // namespace
 
 std::vector<std::string> requested_modes(const RunOptions& o) {
   if (o.all_modes && !o.modes.empty()) {

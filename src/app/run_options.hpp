@@ -55,6 +55,8 @@ struct RunOptions {
 
 /// The modes `fire_livwo run` can run today, in the order of the comparison table.
 const std::vector<std::string>& available_modes();
+/// The items separated by ", " (mode lists in messages).
+std::string joined(const std::vector<std::string>& v);
 
 /// The modes a run asks for: `--all-modes`, the `--modes` list or the single `--mode`.
 /// Throws CommandError (status 2) naming an unknown or repeated mode.

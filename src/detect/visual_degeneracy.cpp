@@ -75,6 +75,8 @@ struct Workspace {
   cv::Mat dark;                 // dark(I)
   cv::Mat n;                    // ω·dark(I/A) before and after the min filter
   cv::Mat scaled;               // ω·I_c/A_c of one channel
+  cv::Mat grid;                 // dark(I/A) on the sample grid (local airlight)
+  cv::Mat grid_airlight;        // its local airlight
 };
 
 Workspace& workspace() {
@@ -272,14 +274,15 @@ double mean_transmittance_local(const std::vector<cv::Mat>& planes, const std::a
   const int c0 = stride / 2 < n.cols ? stride / 2 : 0;
   const int grid_rows = (n.rows - r0 + stride - 1) / stride;
   const int grid_cols = (n.cols - c0 + stride - 1) / stride;
-  cv::Mat d(grid_rows, grid_cols, CV_32F);
+  cv::Mat& d = ws.grid;
+  d.create(grid_rows, grid_cols, CV_32F);
   for (int r = 0; r < grid_rows; ++r) {
     const float* src = n.ptr<float>(r0 + r * stride);
     float* dst = d.ptr<float>(r);
     for (int c = 0; c < grid_cols; ++c) dst[c] = src[c0 + c * stride];
   }
   const int w = std::max(1, (window / stride) | 1);
-  cv::Mat a_loc;
+  cv::Mat& a_loc = ws.grid_airlight;
   cv::dilate(d, a_loc, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(w, w)));
   cv::max(a_loc, floor_fraction, a_loc);
   double sum = 0.0;

@@ -62,12 +62,6 @@ void require(bool ok, const std::string& name, const T& value, const std::string
   }
 }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 }  // namespace
 
 NodeParams NodeParams::read(const ros::NodeHandle& pnh) {
@@ -89,7 +83,7 @@ NodeParams NodeParams::read(const ros::NodeHandle& pnh) {
           "required: a preset (config/presets/*.yaml), as `fire_livwo run --config`");
   const auto& modes = app::available_modes();
   require(std::find(modes.begin(), modes.end(), p.mode) != modes.end(), "mode", "'" + p.mode + "'",
-          "must be one of " + join(modes));
+          "must be one of " + app::joined(modes));
   require(!p.odom_frame.empty() && p.odom_frame != p.base_frame, "odom_frame",
           "'" + p.odom_frame + "'", "must be non-empty and differ from ~base_frame");
   require(!p.base_frame.empty(), "base_frame", "''", "must be non-empty");
