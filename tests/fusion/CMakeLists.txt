@@ -25,6 +25,8 @@ if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
   if(TARGET fire_livwo::sim)
     fire_livwo_add_test(test_liv_clip SOURCES test_liv_clip.cpp
                         LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
+    fire_livwo_add_test(test_camera_truth SOURCES test_camera_truth.cpp
+                        LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
   endif()
 endif()
 fire_livwo_add_test(test_plane_fit_error SOURCES test_plane_fit_error.cpp LIBS fire_livwo::fusion)

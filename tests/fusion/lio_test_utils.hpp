@@ -43,13 +43,14 @@ struct ClipRunOf {
 /// A LIO clip run.
 using ClipRun = ClipRunOf<NavState>;
 
-/// Runs an odometry over a scenario (IMU + LiDAR, and the wheel when `wheel`);
-/// `tamper(frame_index, frame)` may alter frames.
+/// Runs an odometry over a scenario (IMU + LiDAR, the wheel when `wheel`, the camera when
+/// `camera`); `tamper(frame_index, frame)` may alter frames.
 template <class Odo, class Tamper>
-auto run_odometry_clip(Odo& lio, const Scenario& sc, bool wheel, Tamper&& tamper) {
+auto run_odometry_clip(Odo& lio, const Scenario& sc, bool wheel, Tamper&& tamper,
+                       bool camera = false) {
   SimulatorOptions opt;
   opt.radar = false;
-  opt.camera = false;
+  opt.camera = camera;
   opt.wheel = wheel;
   Simulator sim(sc, opt);
   const TrajectoryState x0 = sim.trajectory().at(0.0);
