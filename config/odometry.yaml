@@ -386,6 +386,9 @@ odometry:
     min_patches: 10
     # [patches] Map points used per image at most (must be >= min_patches).
     max_patches: 400
+    # The visual update shrinks the covariance too (false: it moves the state, the covariance stays
+    #   the geometric posterior; docs/vision.md).
+    update_covariance: false
     # Squared Mahalanobis distance of the visual correction above this rejects the update (22.5:
     #   χ²₆ at 99.9 %).
     gate_chi2: 22.5

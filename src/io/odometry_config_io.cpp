@@ -521,6 +521,10 @@ void visit_camera(V& v, CameraChannelConfig& c) {
               {"patches", "Fewer valid patches: no visual update."});
     v.integer("max_patches", c.max_patches, int_at_least(1),
               {"patches", "Map points used per image at most (must be >= min_patches)."});
+    v.flag("update_covariance", c.update_covariance,
+           {"",
+            "The visual update shrinks the covariance too (false: it moves the state, the "
+            "covariance stays the geometric posterior; docs/vision.md)."});
     v.number("gate_chi2", c.gate_chi2, above(0.0),
              {"",
               "Squared Mahalanobis distance of the visual correction above this rejects the "

@@ -37,7 +37,8 @@ PoseTrack truth_track(const Trajectory& traj, double t0, double t1) {
 }
 
 // Diagnostic overrides (for experiments, never set in CI): FIRE_LIVWO_CAMERA_TRUTH_SCENARIO (a
-// scenario file), _SIGMA_P / _SIGMA_R (the prior's σ, m / rad), _SIGMA_U (patch_position_sigma_px).
+// scenario file), _SIGMA_P / _SIGMA_R (the prior's σ, m / rad), _SIGMA_U (patch_position_sigma_px),
+// _SIGMA_GREY (the second test's σ_grey).
 double env_or(const char* key, double fallback) {
   const char* v = std::getenv(key);
   return v != nullptr ? std::atof(v) : fallback;
@@ -175,15 +176,16 @@ TEST(CameraTruth, AnUninformativeCameraLeavesLioAsItIs) {
   LioConfig liv_config = config;
   liv_config.policy.mode = FusionMode::kLiv;
   CameraChannelConfig cc;
-  cc.sigma_grey = 1e6;
+  cc.sigma_grey = env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_GREY", 1e6);
   LivOdometry liv(liv_config, cc, rig);
   const auto b = test::run_odometry_clip(
       liv, sc, false, [](std::size_t, LioFrame&) {}, true);
   std::printf(
-      "lio AvgErr %.4f m ATE %.4f m; liv (camera sigma 1e6) AvgErr %.4f m ATE %.4f m, "
+      "lio AvgErr %.4f m ATE %.4f m; liv (camera sigma_grey %g) AvgErr %.4f m ATE %.4f m, "
       "%zu camera updates\n",
-      a.metrics.avg_err_m, a.metrics.ate_rmse_m, b.metrics.avg_err_m, b.metrics.ate_rmse_m,
-      liv.camera().stats().updates);
+      a.metrics.avg_err_m, a.metrics.ate_rmse_m, cc.sigma_grey, b.metrics.avg_err_m,
+      b.metrics.ate_rmse_m, liv.camera().stats().updates);
+  if (std::getenv("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_GREY") != nullptr) return;  // an experiment
   EXPECT_GT(liv.camera().stats().updates, 100u);  // the second stage ran (163 measured)
   EXPECT_NEAR(b.metrics.avg_err_m, a.metrics.avg_err_m, 1e-4);
   EXPECT_NEAR(b.metrics.ate_rmse_m, a.metrics.ate_rmse_m, 1e-4);

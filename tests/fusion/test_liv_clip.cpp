@@ -114,7 +114,8 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
               b.metrics.avg_err_m - a.metrics.avg_err_m,
               b.metrics.ate_rmse_m - a.metrics.ate_rmse_m, b.nees_mean - a.nees_mean);
   // Accuracy: the bounds LIO meets, LIV too (measured: LIO AvgErr 6.0 mm, ATE 3.5 mm, drift
-  // 0.13 %; LIV 36.5 mm, 20.4 mm, 0.51 %: worse).
+  // 0.13 %; LIV 12.8 mm, 14.2 mm, 0.10 %: worse; 36.5 mm and NEES 86 while the camera's
+  // information still shrank the covariance, CameraChannelConfig::update_covariance).
   for (const Scores* s : {&a, &b}) {
     ASSERT_GT(s->metrics.distance_m, 10.0);
     EXPECT_LT(s->metrics.drift_pct, 1.0);
@@ -122,9 +123,10 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
     EXPECT_LT(s->metrics.ate_rmse_m, 0.10);
   }
   EXPECT_LT(a.nees_mean, 3.0);
-  // Not asserted, open (docs/vision.md): LIV's consistency. The gate refuses the visual
-  // correction on ≈ 90 % of the frames (mm-level disagreements against a LiDAR posterior of
-  // ≈ 1 mm σ), and the few updates it lets through leave a position NEES of ≈ 86.
+  // LIV: the covariance stays the LiDAR posterior (update_covariance false) and covers the error
+  // (NEES 0.91 measured). The gate still refuses 111 of 165 visual corrections (docs/vision.md).
+  EXPECT_LT(b.metrics.avg_err_m, 0.025);
+  EXPECT_LT(b.nees_mean, 3.0);
   // The camera channel ran on every image: O_V read, a clear tunnel, nothing refused as bad.
   EXPECT_EQ(a.o_v_frames, 0u);
   EXPECT_GT(b.o_v_frames, b.frames * 8 / 10);

@@ -288,6 +288,9 @@ class CameraChannel {
   }
 
   bool contributed() const { return used_; }
+  /// The update moved the state but its information must not shrink the covariance
+  /// (CameraChannelConfig::update_covariance false): the odometry keeps the stage's prior P.
+  bool keeps_covariance() const { return !config_.update_covariance; }
   /// Never: an inconsistent correction is gated in begin_update(), not the whole frame.
   bool inconsistent() const { return false; }
   /// No geometric information (the detector O_G never reads it).

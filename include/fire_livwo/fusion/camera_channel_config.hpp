@@ -36,6 +36,13 @@ struct CameraChannelConfig {
   int min_patches = 10;
   /// Map points used per image at most (the grid already bounds them; FAST-LIVO2: ≈ 400).
   int max_patches = 400;
+  /// The visual update moves the state; true also lets its information shrink the covariance.
+  /// Off by default: the patches re-observe the same map points frame after frame and their
+  /// information is overconfident (docs/vision.md: at the truth the gate refuses half of the
+  /// images), and a covariance sharpened by it left the next frames' LiDAR update too little say —
+  /// even a weak camera (σ_grey 1000) made LIO diverge on `smoke` without smoke. Off, the
+  /// covariance stays the geometric posterior (conservative when the camera is right).
+  bool update_covariance = false;
   /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
   /// prior pose covariance above this rejects the whole visual update (22.5: χ²₆ at 99.9 %).
   double gate_chi2 = 22.5;

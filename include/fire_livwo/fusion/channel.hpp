@@ -35,6 +35,11 @@
 /// its covariance) before the update, e.g. to select and pre-align against it (camera):
 ///     void begin_update(const State& x, const Covariance& P);
 ///
+/// Optional, for second-stage channels whose information must move the state but not shrink the
+/// covariance (camera: its rows re-observe the same map points): when every channel that
+/// contributed to the second stage returns true, P stays that stage's prior.
+///     bool keeps_covariance() const;
+///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
 
 #include <fire_livwo/core/pose_track.hpp>

@@ -312,7 +312,28 @@ class Odometry {
           c.begin_update(filter_->state(), filter_->covariance());
         }
       });
+      const Covariance P_stage = filter_->covariance();
       result.velocity_update = update_stage<false>();
+      // A stage whose every contributing channel keeps the covariance (the camera by default:
+      // camera_channel_config.hpp) moves the state only; P stays the stage's prior.
+      bool any = false, all_keep = true;
+      for_each_channel([&](auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (!C::kGeometric) {
+          if (c.contributed()) {
+            any = true;
+            if constexpr (has_keeps_covariance<C>::value) {
+              all_keep = all_keep && c.keeps_covariance();
+            } else {
+              all_keep = false;
+            }
+          }
+        }
+      });
+      if (result.velocity_update.updated && any && all_keep) {
+        const State x = filter_->state();
+        filter_->reset(x, P_stage);
+      }
       for_each_channel([&](auto& c) {
         if constexpr (!std::decay_t<decltype(c)>::kGeometric) {
           c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
@@ -506,6 +527,11 @@ class Odometry {
   template <class C>
   struct has_begin_update<C, std::void_t<decltype(std::declval<C&>().begin_update(
                                  std::declval<const State&>(), std::declval<const Covariance&>()))>>
+      : std::true_type {};
+  template <class C, class = void>
+  struct has_keeps_covariance : std::false_type {};
+  template <class C>
+  struct has_keeps_covariance<C, std::void_t<decltype(std::declval<const C&>().keeps_covariance())>>
       : std::true_type {};
   template <class C, class = void>
   struct has_process_noise : std::false_type {};
