@@ -19,7 +19,7 @@
 #include <map>
 #include <string>
 
-#include "fusion/lio_test_utils.hpp"
+#include "fusion/liv_test_utils.hpp"
 
 namespace fire_livwo {
 namespace {
@@ -58,10 +58,7 @@ TEST(CameraTruth, PreAlignmentAtTheTruthIsUnbiased) {
   const double sigma_p = env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_P", 0.003);
   const double sigma_r = env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_R", 0.001);
   const LioConfig config = test::config_for(sc);
-  CameraRig rig;
-  rig.intrinsics = sc.calibration.camera;
-  rig.T_I_C = test::pose_of(sc.calibration.T_I_C);
-  rig.T_I_L = test::pose_of(sc.calibration.T_I_L);
+  const CameraRig rig = test::camera_rig_of(sc);
   LidarChannel<LivState> lidar(config.lidar, rig.T_I_L);
   CameraChannelConfig cc;
   cc.patch_position_sigma_px =
@@ -162,17 +159,14 @@ TEST(CameraTruth, PreAlignmentAtTheTruthIsUnbiased) {
   EXPECT_LT(reasons["visual correction rejected by the gate "], images * 6 / 10);
 }
 
-// A camera whose rows carry no information (σ_grey 10⁴ grey levels) must leave LIO's estimate
+// A camera whose rows carry no information (σ_grey 10⁶ grey levels) must leave LIO's estimate
 // as it is: the second update stage on its own must not move the state or spoil P.
 TEST(CameraTruth, AnUninformativeCameraLeavesLioAsItIs) {
   const Scenario sc = load_scenario_file(scenario_path());
   const LioConfig config = test::config_for(sc);
   LioOdometry lio(config, test::pose_of(sc.calibration.T_I_L));
   const auto a = test::run_odometry_clip(lio, sc, false, [](std::size_t, LioFrame&) {});
-  CameraRig rig;
-  rig.intrinsics = sc.calibration.camera;
-  rig.T_I_C = test::pose_of(sc.calibration.T_I_C);
-  rig.T_I_L = test::pose_of(sc.calibration.T_I_L);
+  const CameraRig rig = test::camera_rig_of(sc);
   LioConfig liv_config = config;
   liv_config.policy.mode = FusionMode::kLiv;
   CameraChannelConfig cc;

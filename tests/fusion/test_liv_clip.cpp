@@ -11,7 +11,7 @@
 #include <map>
 #include <string>
 
-#include "fusion/lio_test_utils.hpp"
+#include "fusion/liv_test_utils.hpp"
 
 namespace fire_livwo {
 namespace {
@@ -100,10 +100,7 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   const LioConfig config = test::config_for(sc);
   LioOdometry lio(config, test::pose_of(sc.calibration.T_I_L));
   const Scores a = run(lio, sc, false);
-  CameraRig rig;
-  rig.intrinsics = sc.calibration.camera;
-  rig.T_I_C = test::pose_of(sc.calibration.T_I_C);
-  rig.T_I_L = test::pose_of(sc.calibration.T_I_L);
+  const CameraRig rig = test::camera_rig_of(sc);
   LioConfig liv_config = config;
   liv_config.policy.mode = FusionMode::kLiv;
   LivOdometry liv(liv_config, CameraChannelConfig{}, rig);
