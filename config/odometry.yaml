@@ -386,9 +386,12 @@ odometry:
     min_patches: 10
     # [patches] Map points used per image at most (must be >= min_patches).
     max_patches: 400
-    # The visual update shrinks the covariance too (false: it moves the state, the covariance stays
-    #   the geometric posterior; docs/vision.md).
+    # The visual update shrinks the covariance too (false: it moves the pose and τ, the covariance
+    #   stays the LiDAR and velocity posterior; docs/vision.md).
     update_covariance: false
+    # The visual map's pose error (about the stage prior's) enters the camera's information: it
+    #   informs as a pose measurement with covariance H⁻¹ + P_m (false: exact against the map).
+    map_error: true
     # Squared Mahalanobis distance of the visual correction above this rejects the update (22.5:
     #   χ²₆ at 99.9 %).
     gate_chi2: 22.5

@@ -58,12 +58,11 @@ std::vector<std::string> requested_modes(const RunOptions& o) {
 
 bool uses_full_system(const std::string& mode) {
 #ifdef FIRE_LIVWO_HAVE_LIV
-  // `full` stays LiwOdometry under the adaptive policy until the camera channel is sound: over
-  // FullOdometry it fails on `smoke` at s = 7.5–13.6 m as `base` (LIV) does, while `base` with
-  // the camera switched off completes at 0.027 m — the camera pulls the velocity already in the
-  // clear air before the smoke (docs/vision.md). The detector now reads only the channels that
-  // are on, and on the wheel corridor clip `full` over FullOdometry equals it over LiwOdometry.
-  return mode == "livrw" || mode == "all";
+  // `full` is the system: FullOdometry under the adaptive policy (LIV nominal). With the camera in
+  // a stage of its own and the visual map's pose error in its information (docs/vision.md) it is
+  // on `smoke` AvgErr 0.022 m, NEES 1.2, against LIO + wheel's 0.027 m. `base`, `livw`, `livr`
+  // keep their lighter odometries (no radar / wheel / camera state they would not use).
+  return mode == "full" || mode == "livrw" || mode == "all";
 #else
   (void)mode;
   return false;

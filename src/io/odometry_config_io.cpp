@@ -523,8 +523,13 @@ void visit_camera(V& v, CameraChannelConfig& c) {
               {"patches", "Map points used per image at most (must be >= min_patches)."});
     v.flag("update_covariance", c.update_covariance,
            {"",
-            "The visual update shrinks the covariance too (false: it moves the state, the "
-            "covariance stays the geometric posterior; docs/vision.md)."});
+            "The visual update shrinks the covariance too (false: it moves the pose and τ, the "
+            "covariance stays the LiDAR and velocity posterior; docs/vision.md)."});
+    v.flag("map_error", c.map_error,
+           {"",
+            "The visual map's pose error (about the stage prior's) enters the camera's "
+            "information: it informs as a pose measurement with covariance H⁻¹ + P_m (false: "
+            "exact against the map)."});
     v.number("gate_chi2", c.gate_chi2, above(0.0),
              {"",
               "Squared Mahalanobis distance of the visual correction above this rejects the "

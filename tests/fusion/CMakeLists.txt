@@ -19,6 +19,7 @@ fire_livwo_add_test(test_mode_policy SOURCES test_mode_policy.cpp LIBS fire_livw
 fire_livwo_add_test(test_wheel_channel SOURCES test_wheel_channel.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_doppler_channel SOURCES test_doppler_channel.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_tracking_monitor SOURCES test_tracking_monitor.cpp LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_odometry_stages SOURCES test_odometry_stages.cpp LIBS fire_livwo::fusion)
 # The camera channel and the LIV odometry need the vision module (OpenCV).
 if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
   fire_livwo_add_test(test_camera_channel SOURCES test_camera_channel.cpp LIBS fire_livwo::fusion)

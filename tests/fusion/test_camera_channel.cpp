@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -138,6 +139,7 @@ struct Fixture {
     rig.intrinsics = camera.intrinsics();
     rig.T_I_C = camera_extrinsic();
     config.map.grid_cell_px = 24;
+    config.map_error = false;  // the map is built at the true pose: exact (the one test below on)
     points_G = corridor.points(0.08);
     std::vector<fl::MapPoint> mp;
     for (const Vec3d& p : points_G) {
@@ -365,6 +367,46 @@ TEST(CameraChannel, RecoversPerturbedPoseAndExposureFromTheSecondImage) {
   EXPECT_GT(o.report.observability, 0.0);
   EXPECT_LE(o.report.observability, 1.0);
   EXPECT_TRUE(o.report.reason.empty()) << o.report.reason;
+}
+
+TEST(CameraChannel, WithTheMapErrorItInformsNoMoreThanTheMapAllows) {
+  // camera.map_error: the rows inform as a pose measurement with covariance H⁻¹ + P_m, P_m the
+  // prior's pose block. The added pose information is then bounded by P_m⁻¹ (here the prior's),
+  // so the posterior cannot be more certain than half the prior, and the move toward the
+  // image's pose is partial; the exact channel moves nearly all the way.
+  Fixture fx;
+  fx.config.use_recorded_exposure = false;
+  const fl::Pose T2 = yawed(0.07, Vec3d(0.35, 0.05, 1.25));
+  const auto P = prior_covariance(0.3);
+  Outcome out[2];
+  for (int with : {0, 1}) {
+    fx.config.map_error = with == 1;
+    fl::CameraChannel<fl::LivState> ch(fx.config, fx.rig);
+    ch.set_weight(1.0);
+    fx.seed(ch, 0.0);
+    const fl::Frame f2 = fx.frame(T2, 2.0, {fx.image_at(T2, 0.8, 2.0, 0.0)});
+    out[with] = update_once(fx, ch, f2, perturbed(T2, 1.0), P);
+    ASSERT_TRUE(out[with].update.updated) << out[with].report.reason;
+  }
+  constexpr int r0 = fl::LivState::offset<fl::nav::R_G_I>();
+  const Eigen::Matrix<double, 6, 6> P_m = P.block<6, 6>(r0, r0);
+  const Eigen::Matrix<double, 6, 6> H = out[1].update.information.block<6, 6>(r0, r0);
+  // P_m^{1/2} H P_m^{1/2} ≤ I (P_m is diagonal here).
+  const Eigen::Matrix<double, 6, 6> S = P_m.diagonal().cwiseSqrt().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(S * H * S);
+  EXPECT_LE(es.eigenvalues().maxCoeff(), 1.0 + 1e-9);
+  EXPECT_GT(es.eigenvalues().maxCoeff(), 0.5);  // the image still informs strongly
+  const Vec3d p_prior = perturbed(T2, 1.0).get<fl::nav::p_G_I>();
+  const double off = (p_prior - T2.p).norm();
+  const double exact_left = (out[0].x.get<fl::nav::p_G_I>() - T2.p).norm();
+  const double with_left = (out[1].x.get<fl::nav::p_G_I>() - T2.p).norm();
+  EXPECT_LT(exact_left, 0.15 * off);
+  EXPECT_GT(with_left, 0.25 * off);  // bounded by the map: about half of the offset remains
+  EXPECT_LT(with_left, 0.75 * off);
+  constexpr int p0 = fl::LivState::offset<fl::nav::p_G_I>();
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(out[1].P(p0 + a, p0 + a), 0.5 * P(p0 + a, p0 + a) - 1e-12) << "axis " << a;
+  }
 }
 
 TEST(CameraChannel, RecordedExposureIsTheExposurePrior) {

@@ -4,11 +4,11 @@
 /// view (vision/visual_map.hpp), the photometric factor of eq. (11) coarse to fine, and the
 /// visual degeneracy reading O_V / D_V (eqs. (15), (17)) of every image.
 ///
-/// Sequential, after the geometric update (FAST-LIVO2's order; odometry.hpp's second stage): the
-/// map points are selected and their reference patches warped (A_i^r) at the LiDAR posterior, not
-/// at the IMU prediction, which is what keeps the patches within the basin of the direct
-/// alignment. Jointly (eq. (4) as written) the selection would happen at the prediction and the
-/// LiDAR's map-relative information (lidar_channel.hpp) would see a prior already sharpened by
+/// Sequential, after the geometric update (FAST-LIVO2's order; odometry.hpp's appearance stage,
+/// last): the map points are selected and their reference patches warped (A_i^r) at the LiDAR
+/// posterior, not at the IMU prediction, which is what keeps the patches within the basin of the
+/// direct alignment. Jointly (eq. (4) as written) the selection would happen at the prediction and
+/// the LiDAR's map-relative information (lidar_channel.hpp) would see a prior already sharpened by
 /// the camera.
 ///
 /// Coarse to fine: begin_update() receives the stage's prior (x̂, P) and runs Gauss–Newton on the
@@ -90,7 +90,7 @@ template <class State>
 class CameraChannel {
  public:
   static constexpr ChannelKind kKind = ChannelKind::kCamera;
-  static constexpr bool kGeometric = false;
+  static constexpr UpdateStage kStage = UpdateStage::kAppearance;
   /// τ is estimated (an augmented component of the state).
   static constexpr bool kEstimateExposure = State::template has<nav::inv_exposure>();
   using Factor =
@@ -208,6 +208,10 @@ class CameraChannel {
       return;
     }
     P_inv_ = ldlt.solve(MatK::Identity());
+    P_map_.setZero();
+    if (config_.map_error) {
+      P_map_.template topLeftCorner<6, 6>() = P_m.template topLeftCorner<6, 6>();
+    }
     x_star_ = x;
     for (int l = config_.levels - 1; l >= 0; --l) {
       for (int it = 0; it < config_.coarse_iterations; ++it) {
@@ -263,6 +267,7 @@ class CameraChannel {
     }
     if (n == 0) return;
     H *= weight_, g *= weight_, cost *= weight_;
+    with_map_error(H, g);
     add_exposure_prior(x, H, g, cost);
     acc.template add_information<Components>(H, g, cost, n, n * kPatchArea);
     used_ = true;
@@ -512,6 +517,18 @@ class CameraChannel {
     return step.template head<6>().cwiseAbs().maxCoeff() > 1e-6;
   }
 
+  // The rows as a pose measurement against a map with pose error P_m (CameraChannelConfig::
+  // map_error): information H → H (I + P_m H)⁻¹ = (H⁻¹ + P_m)⁻¹, gradient g → (I + H P_m)⁻¹ g
+  // (both valid for a singular H; identity when P_m = 0).
+  void with_map_error(MatK& H, VecK& g) const {
+    if (!config_.map_error) return;
+    const MatK I = MatK::Identity();
+    const MatK A = (I + H * P_map_).partialPivLu().solve(I);  // (I + H P_m)⁻¹
+    g = A * g;
+    H = A * H;  // (I + H P_m)⁻¹ H = H (I + P_m H)⁻¹
+    H = 0.5 * (H + H.transpose());
+  }
+
   // τ = e_first / e_image as a pseudo-measurement (the recorded exposure as τ's prior).
   void add_exposure_prior(const State& x, MatK& H, VecK& g, double& cost) const {
     if constexpr (kEstimateExposure) {
@@ -640,6 +657,7 @@ class CameraChannel {
   std::vector<int> factor_of_;  // level-0 factor of each selected point (−1: none)
   std::vector<bool> alive_;     // level-0 factor not an outlier
   State x_hat_, x_star_;
+  MatK P_map_ = MatK::Zero();  // the visual map's pose error P_m over (δθ, δp), τ none
   MatK P_inv_ = MatK::Identity();
   double chi2_ = 0.0;
   double noise_scale_ = 1.0;  // σ² inflation from the residuals at x* (≥ 1)

@@ -41,8 +41,16 @@ struct CameraChannelConfig {
   /// information is overconfident (docs/vision.md: at the truth the gate refuses half of the
   /// images), and a covariance sharpened by it left the next frames' LiDAR update too little say —
   /// even a weak camera (σ_grey 1000) made LIO diverge on `smoke` without smoke. Off, the
-  /// covariance stays the geometric posterior (conservative when the camera is right).
+  /// covariance stays the stage's prior, the LiDAR and velocity posterior (conservative when the
+  /// camera is right).
   bool update_covariance = false;
+  /// The visual map's pose error enters the camera's information: the map points were placed at
+  /// earlier posteriors, so the photometric rows measure the pose relative to a map about as
+  /// uncertain as the pose (P_m ≈ the stage prior's pose block). The rows then inform as a pose
+  /// measurement with covariance H⁻¹ + P_m (H their information), never more than the map
+  /// allows — the LiDAR channel's inherited map error likewise (lidar_channel.hpp). Off, the rows
+  /// are exact against the map.
+  bool map_error = true;
   /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
   /// prior pose covariance above this rejects the whole visual update (22.5: χ²₆ at 99.9 %).
   double gate_chi2 = 22.5;

@@ -4,7 +4,8 @@
 ///
 ///   struct MyChannel {
 ///     static constexpr ChannelKind kKind = ChannelKind::kRadar;  // which weight it takes
-///     static constexpr bool kGeometric = true;    // its information (× weight) enters O_G
+///     static constexpr UpdateStage kStage = UpdateStage::kGeometric;  // when it updates;
+///                                                 // geometric: its information enters O_G
 ///     const char* name() const;
 ///     // At the predicted state, before the update: undistort with ctx.track, associate, build
 ///     // the pose information block the detector reads. Fills report; false: no data this frame.
@@ -24,20 +25,21 @@
 ///     std::size_t insert(VoxelMap& map, const State& x, const Matrix6& P_pose);
 ///   };
 ///
-/// The odometry updates in two stages: the geometric channels first (the pose against the map),
-/// then the others (velocity: wheel, Doppler) on that posterior — odometry.hpp says why.
+/// The odometry updates in stages (UpdateStage), each on the previous one's posterior: the
+/// geometric channels first (the pose against the map), then the velocity channels (wheel,
+/// Doppler), then the appearance channels (camera) — odometry.hpp says why.
 ///
 /// Optional, for channels that own augmented state components (ExtendState<NavState, ...>):
 ///     void initialise(State& x, ComponentSigmas<State>& sigma0) const;  // values, prior σ
 ///     void process_noise(ComponentSigmas<State>& random_walk) const;    // [unit/√s]
 ///
-/// Optional, for channels of the second stage that need its prior (the geometric posterior and
-/// its covariance) before the update, e.g. to select and pre-align against it (camera):
+/// Optional, for channels of a later stage that need its prior (the previous stage's posterior
+/// and its covariance) before the update, e.g. to select and pre-align against it (camera):
 ///     void begin_update(const State& x, const Covariance& P);
 ///
-/// Optional, for second-stage channels whose information must move the state but not shrink the
+/// Optional, for later-stage channels whose information must move the state but not shrink the
 /// covariance (camera: its rows re-observe the same map points): when every channel that
-/// contributed to the second stage returns true, P stays that stage's prior.
+/// contributed to a stage returns true, P stays that stage's prior.
 ///     bool keeps_covariance() const;
 ///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
@@ -73,6 +75,14 @@ inline const char* to_string(ChannelKind k) {
   }
   return "?";
 }
+
+/// When a channel updates; the odometry runs the stages in this order, each an iterated update
+/// (eq. 4) on the previous stage's posterior (odometry.hpp says why).
+enum class UpdateStage {
+  kGeometric = 0,   ///< the pose against the map (LiDAR, radar points); enters O_G
+  kVelocity = 1,    ///< velocity and calibration (wheel NHC, Doppler)
+  kAppearance = 2,  ///< the camera's photometric rows, last (FAST-LIVO2 order)
+};
 
 /// What the odometry hands every channel at the predicted state.
 template <class State>

@@ -50,7 +50,7 @@ template <class State>
 class DopplerChannel {
  public:
   static constexpr ChannelKind kKind = ChannelKind::kDoppler;
-  static constexpr bool kGeometric = false;
+  static constexpr UpdateStage kStage = UpdateStage::kVelocity;
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   using RowJ = Eigen::Matrix<double, 3, State::kDof>;
 

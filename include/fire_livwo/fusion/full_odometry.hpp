@@ -1,8 +1,8 @@
 #pragma once
 /// @file The full system (paper §V, FIRE-LIVWO): one Odometry over every channel —
 ///   geometric stage   LiDAR and radar points against the one VoxelMap (eqs. 5, 6),
-///   second stage      Doppler (eqs. 7–8), wheel NHC with online lever arm and scale (eq. 12),
-///                     the sparse direct photometric channel (eq. 11) —
+///   velocity stage    Doppler (eqs. 7–8), wheel NHC with online lever arm and scale (eq. 12),
+///   appearance stage  the sparse direct photometric channel (eq. 11) —
 /// over the navigation state with the wheel lever arm p_I_W, the wheel scale s_W and the inverse
 /// exposure τ appended. Which channels act is the ModePolicy's decision per frame: adaptive in
 /// `full` (LIV nominal, LIVR when D_V = 1, LIVW when D_G = 1, LIVRW when both), fixed in `livrw`

@@ -35,7 +35,7 @@ template <class State>
 class LidarChannel {
  public:
   static constexpr ChannelKind kKind = ChannelKind::kLidar;
-  static constexpr bool kGeometric = true;
+  static constexpr UpdateStage kStage = UpdateStage::kGeometric;
   using PoseComponents = ComponentList<nav::R_G_I, nav::p_G_I>;
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   using Vector6 = Eigen::Matrix<double, 6, 1>;

@@ -111,6 +111,8 @@ struct OdometryFrameResult {
   UpdateResult<kDof> update;
   /// The velocity stage after it (wheel, Doppler; odometry.hpp), when the odometry has one.
   UpdateResult<kDof> velocity_update;
+  /// The appearance stage last (camera; odometry.hpp), when the odometry has one.
+  UpdateResult<kDof> appearance_update;
   GeometricDegeneracyResult geometric;  ///< O_G, D_G (eqs. 21–23) at the predicted state
   bool geometric_evaluated = false;     ///< a geometric channel had data (else O_G is not set)
   ModeDecision decision;                ///< mode and channel weights in force

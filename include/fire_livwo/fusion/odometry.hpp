@@ -236,7 +236,7 @@ class Odometry {
     // e.g. the radar in LIV) must not mask or raise O_G, and a down-weighted one counts with its
     // weight. The weights are the previous frame's decision (detect → decide → update).
     for_each_channel([&](auto& c) {
-      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+      if constexpr (geometric_v<std::decay_t<decltype(c)>>) {
         if (result.channels[static_cast<std::size_t>(c.kKind)].has_data && c.weight() > 0.0) {
           H += c.weight() * c.prior_information();
           any = true;
@@ -262,7 +262,7 @@ class Odometry {
   void build_map(Result& result) {
     bool any = false;
     for_each_channel([&](auto& c) {
-      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+      if constexpr (geometric_v<std::decay_t<decltype(c)>>) {
         any = any || result.channels[static_cast<std::size_t>(c.kKind)].has_data;
       }
     });
@@ -277,25 +277,30 @@ class Odometry {
     result.usable = true;
   }
 
-  // Two stages, each an iterated update (eq. 4) over its channels:
+  // Three stages, each an iterated update (eq. 4) over its channels on the previous posterior:
   //  1. the geometric channels (LiDAR, radar point-to-plane): the pose against the map. The
   //     LiDAR channel's inherited map error (lidar_channel.hpp) shapes its information against
   //     the prediction alone, so it must see the predicted prior, not one already sharpened by
   //     other sensors — jointly, a velocity channel's information along the heading diluted the
   //     map's pull and the heading drifted 126 mrad in 36 m of corridor (wheel_corridor clip).
-  //  2. the velocity / bias channels (wheel NHC, Doppler) on the stage-1 posterior: they shrink
-  //     what the geometry left free (the corridor axis) and bound the drift when the geometry
-  //     gives nothing or is rejected (FAST-LIVO2 updates its camera after the LiDAR likewise).
-  //     Channels with begin_update() see that stage's prior first (the camera selects its map
-  //     points and runs its coarse pyramid levels against it).
+  //  2. the velocity / calibration channels (wheel NHC, Doppler) on the stage-1 posterior: they
+  //     shrink what the geometry left free (the corridor axis) and bound the drift when the
+  //     geometry gives nothing or is rejected.
+  //  3. the appearance channels (camera) last, as FAST-LIVO2 updates its camera after the LiDAR.
+  //     The camera keeps the covariance by default (camera_channel_config.hpp); in a stage of
+  //     its own that holds whichever velocity channels act with it (in a stage shared with the
+  //     wheel, the wheel's information had forced the camera's in too: `all` on smoke 0.58 m,
+  //     NEES 1.2e5).
+  //  Channels with begin_update() see their stage's prior first (the camera selects its map
+  //  points and runs its coarse pyramid levels against it).
   void update(Result& result) {
     ScopedStageTimer timer(result.timing.update_ms);
     const State x_prior = filter_->state();
     const Covariance P_prior = filter_->covariance();
-    result.update = update_stage<true>();
+    result.update = update_stage<UpdateStage::kGeometric>();
     bool inconsistent = false;
     for_each_channel([&](auto& c) {
-      if constexpr (std::decay_t<decltype(c)>::kGeometric) {
+      if constexpr (in_stage_v<std::decay_t<decltype(c)>, UpdateStage::kGeometric>) {
         c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
         inconsistent = inconsistent || c.inconsistent();
       }
@@ -305,21 +310,41 @@ class Odometry {
       result.update.updated = false;
       result.reason = LioNoUpdateReason::kInconsistent;
     }
-    if constexpr (kHasVelocityStage) {
+    later_stage<UpdateStage::kVelocity>(result, result.velocity_update);
+    later_stage<UpdateStage::kAppearance>(result, result.appearance_update);
+    if (result.update.updated) {
+      result.status = LioStatus::kOk;
+      result.reason =
+          result.update.converged ? LioNoUpdateReason::kNone : LioNoUpdateReason::kNotConverged;
+    } else if (result.reason != LioNoUpdateReason::kInconsistent) {
+      result.reason = no_update_reason(result);
+    }
+    // Only a later stage updated: the state moved, the pose is not anchored (judge()).
+    if (result.velocity_update.updated || result.appearance_update.updated) {
+      result.status = LioStatus::kOk;
+    }
+    fill_state(result);
+  }
+
+  // One stage after the geometric one (no-op when no channel belongs to it).
+  template <UpdateStage S>
+  void later_stage(Result& result, UpdateResult<State::kDof>& stage_result) {
+    if constexpr ((... || in_stage_v<Channels, S>)) {
       for_each_channel([&](auto& c) {  // the stage's prior, for channels that select against it
         using C = std::decay_t<decltype(c)>;
-        if constexpr (!C::kGeometric && has_begin_update<C>::value) {
+        if constexpr (in_stage_v<C, S> && has_begin_update<C>::value) {
           c.begin_update(filter_->state(), filter_->covariance());
         }
       });
+      const State x_stage = filter_->state();
       const Covariance P_stage = filter_->covariance();
-      result.velocity_update = update_stage<false>();
+      stage_result = update_stage<S>();
       // A stage whose every contributing channel keeps the covariance (the camera by default:
       // camera_channel_config.hpp) moves the state only; P stays the stage's prior.
       bool any = false, all_keep = true;
       for_each_channel([&](auto& c) {
         using C = std::decay_t<decltype(c)>;
-        if constexpr (!C::kGeometric) {
+        if constexpr (in_stage_v<C, S>) {
           if (c.contributed()) {
             any = true;
             if constexpr (has_keeps_covariance<C>::value) {
@@ -330,47 +355,59 @@ class Odometry {
           }
         }
       });
-      if (result.velocity_update.updated && any && all_keep) {
-        const State x = filter_->state();
-        filter_->reset(x, P_stage);
+      if (stage_result.updated && any && all_keep) {
+        filter_->reset(measured_part_of_step(x_stage, stage_result), P_stage);
       }
       for_each_channel([&](auto& c) {
-        if constexpr (!std::decay_t<decltype(c)>::kGeometric) {
+        if constexpr (in_stage_v<std::decay_t<decltype(c)>, S>) {
           c.finish(filter_->state(), result.channels[static_cast<std::size_t>(c.kKind)]);
         }
       });
+    } else {
+      (void)result;
+      (void)stage_result;
     }
-    if (result.update.updated) {
-      result.status = LioStatus::kOk;
-      result.reason =
-          result.update.converged ? LioNoUpdateReason::kNone : LioNoUpdateReason::kNotConverged;
-    } else if (result.reason != LioNoUpdateReason::kInconsistent) {
-      result.reason = no_update_reason(result);
+  }
+
+  // A stage that keeps P corrects only the components its rows measured (the camera: attitude,
+  // position, τ). Moving the others (velocity, biases, the wheel's lever arm and scale) through
+  // the prior's correlations, with P left as it was, repeats that move frame after frame without
+  // the information that would justify it: `livw` over FullOdometry on smoke, the camera's
+  // correlated moves drove the wheel lever arm to 0.27 m (0.06 m without the camera).
+  State measured_part_of_step(const State& x_stage, const UpdateResult<State::kDof>& r) const {
+    typename State::Tangent step = filter_->state().minus(x_stage);
+    constexpr auto offsets = State::offsets();
+    constexpr auto dofs = State::dofs();
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      const bool measured =
+          r.information.diagonal().segment(offsets[i], dofs[i]).cwiseAbs().maxCoeff() > 0.0;
+      if (!measured) step.segment(offsets[i], dofs[i]).setZero();
     }
-    // Only the velocity stage updated: the state moved, the pose is not anchored (judge()).
-    if (result.velocity_update.updated) result.status = LioStatus::kOk;
-    fill_state(result);
+    return x_stage.plus(step);
   }
 
   // A stand-in for a channel outside the current stage.
   struct OutOfStage {
     void accumulate(const State&, int, InformationAccumulator<State>&) {}
   };
-  template <bool Geometric, class C>
+  template <class C, UpdateStage S>
+  static constexpr bool in_stage_v = C::kStage == S;
+  template <class C>
+  static constexpr bool geometric_v = in_stage_v<C, UpdateStage::kGeometric>;
+  template <UpdateStage S, class C>
   static decltype(auto) in_stage(C& c) {
-    if constexpr (C::kGeometric == Geometric) {
+    if constexpr (in_stage_v<C, S>) {
       return (c);
     } else {
       return OutOfStage{};
     }
   }
-  template <bool Geometric>
+  template <UpdateStage S>
   UpdateResult<State::kDof> update_stage() {
     return std::apply(
-        [this](auto&... c) { return filter_->update(config_.ieskf, in_stage<Geometric>(c)...); },
+        [this](auto&... c) { return filter_->update(config_.ieskf, in_stage<S>(c)...); },
         channels_);
   }
-  static constexpr bool kHasVelocityStage = (... || !Channels::kGeometric);
 
   LioNoUpdateReason no_update_reason(const Result& result) const {
     if (result.update.solver_failed) return LioNoUpdateReason::kSolverFailed;
@@ -398,7 +435,7 @@ class Odometry {
     // but does not make the pose fit for map insertion or count as tracking.
     bool anchored = false;
     for_each_channel([&](auto& c) {
-      if constexpr (std::decay_t<decltype(c)>::kGeometric) anchored = anchored || c.contributed();
+      if constexpr (geometric_v<std::decay_t<decltype(c)>>) anchored = anchored || c.contributed();
     });
     const bool anchored_update = result.update.updated && result.update.converged && anchored;
     // Only the velocity stage constrained the frame (see TrackingConfig::velocity_only_usable).

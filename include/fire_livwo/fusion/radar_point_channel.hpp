@@ -46,7 +46,7 @@ template <class State>
 class RadarPointChannel {
  public:
   static constexpr ChannelKind kKind = ChannelKind::kRadar;
-  static constexpr bool kGeometric = true;
+  static constexpr UpdateStage kStage = UpdateStage::kGeometric;
   using PoseComponents = ComponentList<nav::R_G_I, nav::p_G_I>;
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   using Vector6 = Eigen::Matrix<double, 6, 1>;

@@ -44,7 +44,7 @@ template <class State>
 class WheelChannel {
  public:
   static constexpr ChannelKind kKind = ChannelKind::kWheel;
-  static constexpr bool kGeometric = false;
+  static constexpr UpdateStage kStage = UpdateStage::kVelocity;
   /// The state carries the lever arm and scale as augmented components.
   static constexpr bool kHasCalibration =
       State::template has<nav::p_I_W>() && State::template has<nav::s_W>();
@@ -144,7 +144,7 @@ class WheelChannel {
   bool contributed() const { return used_; }
   /// Never: a twist that contradicts the prediction is gated in prepare(), not the whole frame.
   bool inconsistent() const { return false; }
-  /// No geometric information (the detector never reads it; kGeometric is false).
+  /// No geometric information (the detector never reads it; not a geometric stage).
   const Matrix6& prior_information() const { return zero_; }
   /// Writes nothing into the map.
   std::size_t insert(VoxelMap& /*map*/, const State& /*x*/, const Matrix6& /*P_pose*/) { return 0; }
