@@ -111,7 +111,8 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
               b.metrics.avg_err_m - a.metrics.avg_err_m,
               b.metrics.ate_rmse_m - a.metrics.ate_rmse_m, b.nees_mean - a.nees_mean);
   // Accuracy: the bounds LIO meets, LIV too (measured: LIO AvgErr 6.0 mm, ATE 3.5 mm, drift
-  // 0.13 %; LIV 12.8 mm, 14.2 mm, 0.10 %: worse; 36.5 mm and NEES 86 while the camera's
+  // 0.13 %; LIV 4.3 mm, 4.2 mm, 0.05 % with the visual map's pose error in the camera's
+  // information, camera.map_error; 12.8 mm without it, 36.5 mm and NEES 86 while the camera's
   // information still shrank the covariance, CameraChannelConfig::update_covariance).
   for (const Scores* s : {&a, &b}) {
     ASSERT_GT(s->metrics.distance_m, 10.0);
@@ -121,8 +122,9 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   }
   EXPECT_LT(a.nees_mean, 3.0);
   // LIV: the covariance stays the LiDAR posterior (update_covariance false) and covers the error
-  // (NEES 0.91 measured). The gate still refuses 111 of 165 visual corrections (docs/vision.md).
-  EXPECT_LT(b.metrics.avg_err_m, 0.025);
+  // (NEES 0.09 measured). The gate still refuses 121 of 165 visual corrections (docs/vision.md).
+  // The camera must not make LIO worse: LIV's AvgErr at most LIO's + 1 mm (4.3 against 6.0 mm).
+  EXPECT_LT(b.metrics.avg_err_m, a.metrics.avg_err_m + 0.001);
   EXPECT_LT(b.nees_mean, 3.0);
   // The camera channel ran on every image: O_V read, a clear tunnel, nothing refused as bad.
   EXPECT_EQ(a.o_v_frames, 0u);
