@@ -160,7 +160,7 @@ TEST(CameraTruth, PreAlignmentAtTheTruthIsUnbiased) {
 }
 
 // A camera whose rows carry no information (σ_grey 10⁶ grey levels) must leave LIO's estimate
-// as it is: the second update stage on its own must not move the state or spoil P.
+// as it is: the appearance update stage on its own must not move the state or spoil P.
 TEST(CameraTruth, AnUninformativeCameraLeavesLioAsItIs) {
   const Scenario sc = load_scenario_file(scenario_path());
   const LioConfig config = test::config_for(sc);

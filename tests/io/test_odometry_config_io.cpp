@@ -253,9 +253,10 @@ TEST(OdometryConfigFile, RoundTrip) {
   EXPECT_EQ(back.odometry.radar.ego_velocity.seed, 18446744073709551615ull);
   EXPECT_EQ(back.odometry.policy.mode, FusionMode::kLivrw);
   EXPECT_EQ(back.camera.screen.black_level, 1.0e-3);
-  // Through a file.
-  save_odometry_config("odometry_round_trip.yaml", c);
-  EXPECT_EQ(plain(load_odometry_config("odometry_round_trip.yaml", other)), plain(c));
+  // Through a file (in the test's temporary directory, never the working directory).
+  const std::string path = ::testing::TempDir() + "odometry_round_trip.yaml";
+  save_odometry_config(path, c);
+  EXPECT_EQ(plain(load_odometry_config(path, other)), plain(c));
 }
 
 TEST(OdometryConfigFile, UnknownKeyNamesTheFileAndTheKeyPath) {

@@ -2,8 +2,8 @@
 /// @file The LiDAR–inertial–visual odometry (LIV, the paper's FIRE-Base; FAST-LIVO2's
 /// structure on the unified VoxelMap): Odometry<LivState, LidarChannel, CameraChannel> over the
 /// navigation state with the inverse exposure τ appended (eq. (11)). The LiDAR updates first, the
-/// camera after it on that posterior (odometry.hpp's appearance stage; camera_channel.hpp says why).
-/// Its template instance is compiled once, in src/fusion/liv_odometry.cpp.
+/// camera after it on that posterior (odometry.hpp's appearance stage; camera_channel.hpp says
+/// why). Its template instance is compiled once, in src/fusion/liv_odometry.cpp.
 
 #include <fire_livwo/fusion/camera_channel.hpp>
 #include <fire_livwo/fusion/lidar_channel.hpp>
