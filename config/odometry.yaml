@@ -184,6 +184,9 @@ odometry:
     static_points_only: true
     # Insert the frame's static radar points into the shared map.
     insert_into_map: true
+    # Insert them also on frames whose LiDAR scan was used (false: only while the LiDAR is blind, so
+    #   radar points stay out of the planes the LiDAR builds).
+    insert_beside_lidar: false
     # Radar scan filter (range, field of view, power).
     filter:
       # [m] Closer points are dropped. ~: from the radar front end (--radar-config, or a preset's

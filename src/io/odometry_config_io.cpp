@@ -287,6 +287,11 @@ void visit_config(V& v, OdometryFileConfig& f) {
              {"", "Only the ego velocity's static inliers enter the map and the residuals."});
       v.flag("insert_into_map", r.insert_into_map,
              {"", "Insert the frame's static radar points into the shared map."});
+      v.flag("insert_beside_lidar", r.insert_beside_lidar,
+             {"",
+              "Insert them also on frames whose LiDAR scan was used (false: only while "
+              "the LiDAR is blind, so radar points stay out of the planes the LiDAR "
+              "builds)."});
       v.section("filter", "Radar scan filter (range, field of view, power).", [&] {
         RadarFilterConfig& s = r.filter;
         v.number("min_range_m", s.min_range_m, at_least(0.0),

@@ -10,6 +10,8 @@ if(TARGET fire_livwo::sim)
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
   fire_livwo_add_test(test_liw_clip SOURCES test_liw_clip.cpp
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
+  fire_livwo_add_test(test_radar_truth SOURCES test_radar_truth.cpp
+                      LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
 endif()
 fire_livwo_add_test(test_lio_synthetic SOURCES test_lio_synthetic.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_frame_assembler SOURCES test_frame_assembler.cpp LIBS fire_livwo::fusion)

@@ -42,6 +42,15 @@
 /// contributed to a stage returns true, P stays that stage's prior.
 ///     bool keeps_covariance() const;
 ///
+/// Optional, for geometric channels matched against the same map (odometry.hpp, "one map, one
+/// map error"). The channel that models the map's pose error (LiDAR: inherited, map-relative):
+///     bool models_map_error() const;   // this frame, its map-error model is in force
+///     void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc,
+///                     const PoseInformation* shared);  // shared: added before that model
+/// and a channel that hands it its pose information instead of adding it itself (radar points):
+///     bool pose_information(const State& x, int iteration, PoseInformation& sum);  // adds to sum
+///     bool inserts_beside_map_model() const;  // insert() also on frames the first was in use
+///
 /// No virtual calls: the channels sit in a std::tuple and the odometry folds over them.
 
 #include <fire_livwo/core/pose_track.hpp>
@@ -82,6 +91,16 @@ enum class UpdateStage {
   kGeometric = 0,   ///< the pose against the map (LiDAR, radar points); enters O_G
   kVelocity = 1,    ///< velocity and calibration (wheel NHC, Doppler)
   kAppearance = 2,  ///< the camera's photometric rows, last (FAST-LIVO2 order)
+};
+
+/// A channel's information on the pose error (δθ, δp) at an iterate, weighted and projected
+/// (the IESKF's H and g of that block, the cost and row counts), as handed from one geometric
+/// channel to the one that models the map's error.
+struct PoseInformation {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();  ///< Σ w JᵀJ
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();  ///< Σ w r J
+  double cost = 0.0;                                                    ///< Σ w r²
+  int rows = 0;                                                         ///< residual rows
 };
 
 /// What the odometry hands every channel at the predicted state.

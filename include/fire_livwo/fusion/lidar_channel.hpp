@@ -143,25 +143,52 @@ class LidarChannel {
   /// the association of prepare(), made at the same state), reduces the weighted rows to the pose
   /// block, scales by the noise estimate and projects out the dropped directions.
   void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
+    accumulate(x, iteration, acc, nullptr);
+  }
+
+  /// The same, with `shared`: another geometric channel's pose information against the same map
+  /// (radar points), added to this scan's before the map-error model so that the map's error is
+  /// counted once for both (odometry.hpp, "one map, one map error").
+  void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc,
+                  const PoseInformation* shared) {
+    if (!models_map_error()) shared = nullptr;
     if (suppressed_ || !(weight_ > 0.0) || map_ == nullptr) return;
     if (iteration > 0) associate(x);
     const Mat3d& R = x.template get<nav::R_G_I>();
     const Vec3d& t = x.template get<nav::p_G_I>();
     const PointPlaneBlock b = point_plane_block(assoc_, R, t, config_.robust.cauchy_scale);
     const int rows = static_cast<int>(assoc_.size());
-    if (rows == 0 || !(b.sum_w > 0.0)) return;
+    if (rows == 0 || !(b.sum_w > 0.0)) {
+      if (shared != nullptr) {  // nothing of ours this iteration: the other's on its own
+        acc.template add_information<PoseComponents>(shared->H, shared->g, shared->cost,
+                                                     shared->rows, shared->rows);
+      }
+      return;
+    }
     noise_scale_ = config_.robust.estimate_noise_scale ? std::max(1.0, b.cost / b.sum_w) : 1.0;
     const double k = weight_ / noise_scale_;
     final_matched_ = rows;
     Matrix6 Hp = projection_.project_information(k * b.H);
     Vector6 gp = projection_.project_gradient(k * b.g);
+    double cost = k * b.cost;
+    int all_rows = rows;
+    if (shared != nullptr) {
+      Hp += shared->H, gp += shared->g, cost += shared->cost, all_rows += shared->rows;
+    }
     if (config_.map_error_common && map_relative_) {
       marginalise_independent(P_tilt_, Hp, gp);
       map_relative_position(R, t, Hp, gp);
     } else if (config_.map_error_common) {
       marginalise_independent(map_pose_cov_, Hp, gp);
     }
-    acc.template add_information<PoseComponents>(Hp, gp, k * b.cost, rows, rows);
+    acc.template add_information<PoseComponents>(Hp, gp, cost, all_rows, all_rows);
+  }
+
+  /// True when this frame's rows go through the map-error model (map_error_common, and the scan
+  /// matched enough to be used): other channels matched against the same map hand their pose
+  /// information to accumulate() instead of adding it on their own.
+  bool models_map_error() const {
+    return config_.map_error_common && !suppressed_ && weight_ > 0.0 && map_ != nullptr;
   }
 
   /// After the update: the report's final counts.

@@ -128,7 +128,7 @@ class Odometry {
     if (!accept_frame(frame, result)) return;
     if (!propagate(frame, result)) return;  // eq. (1), pose track for undistortion
     prepare_channels(frame, result);        // undistort, associate at the predicted state
-    detect_and_decide(result);              // O_G (eqs. 21–23) → ModePolicy → weights
+    detect_and_decide(result);              // O_G (eqs. 21–23), O_V → ModePolicy → weights
     if (!map_built_) return build_map(result);
     update(result);     // one iterated update over the channels (eq. 4)
     judge(result);      // usable? tracking / degraded / lost
@@ -250,6 +250,9 @@ class Odometry {
       readings.o_g = result.geometric.observability;
       readings.o_g_threshold = result.geometric.threshold;
     }
+    // O_V (eq. 17) of this frame's image, read by the camera channel in prepare() whatever its
+    // weight (the policy must see the image clear again to leave LIVR); NaN without an image.
+    readings.o_v = result.channels[static_cast<std::size_t>(ChannelKind::kCamera)].observability;
     result.decision = policy_.decide(readings);
     for_each_channel([&](auto& c) {
       const double w = result.decision.weights[c.kKind];
@@ -394,9 +397,80 @@ class Odometry {
   static constexpr bool in_stage_v = C::kStage == S;
   template <class C>
   static constexpr bool geometric_v = in_stage_v<C, UpdateStage::kGeometric>;
+  // The channel that models the map's pose error, and those that hand it their pose
+  // information (channel.hpp).
+  template <class C, class = void>
+  struct models_map_error : std::false_type {};
+  template <class C>
+  struct models_map_error<C, std::void_t<decltype(std::declval<const C&>().models_map_error()),
+                                         decltype(std::declval<C&>().accumulate(
+                                             std::declval<const State&>(), 0,
+                                             std::declval<InformationAccumulator<State>&>(),
+                                             static_cast<const PoseInformation*>(nullptr)))>>
+      : std::true_type {};
+  template <class C, class = void>
+  struct shares_map_error : std::false_type {};
+  template <class C>
+  struct shares_map_error<C,
+                          std::void_t<decltype(std::declval<C&>().pose_information(
+                              std::declval<const State&>(), 0, std::declval<PoseInformation&>()))>>
+      : std::true_type {};
+  template <class C>
+  static constexpr bool in_map_group_v = geometric_v<C> &&
+                                         (models_map_error<C>::value || shares_map_error<C>::value);
+  static constexpr bool kSharedMapError =
+      (... || (geometric_v<Channels> && models_map_error<Channels>::value)) &&
+      (... || (geometric_v<Channels> && shares_map_error<Channels>::value));
+
+  // One map, one map error. The LiDAR channel counts the map's pose error once for its scan
+  // (inherited, map-relative: lidar_channel.hpp), which bounds its information by what the map
+  // allows. The radar points match the same map; added on their own, with the planes' pose error
+  // as independent noise per point, they measured the pose as if the map were exact beside the
+  // bounded LiDAR block: on smoke the radar took a large share of the update, `livr` 0.25 m with
+  // NEES 1.9e3 (0.02 m without the radar points). So their block goes into the LiDAR's before
+  // the map-error model, and when no LiDAR scan is in use this frame they add it themselves.
+  struct SharedMapError {
+    Odometry* self;
+    void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
+      const bool modelled = self->map_error_modelled();
+      PoseInformation shared;
+      self->for_each_channel([&](auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (geometric_v<C> && shares_map_error<C>::value && !models_map_error<C>::value) {
+          if (modelled) {
+            c.pose_information(x, iteration, shared);
+          } else {
+            c.accumulate(x, iteration, acc);
+          }
+        }
+      });
+      bool handed = false;  // to the first channel that models the map error
+      self->for_each_channel([&](auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (geometric_v<C> && models_map_error<C>::value) {
+          const bool take = modelled && !handed && c.models_map_error();
+          c.accumulate(x, iteration, acc, take ? &shared : nullptr);
+          handed = handed || take;
+        }
+      });
+    }
+  };
+
+  // A geometric channel models the map's error this frame (the LiDAR scan is in use).
+  bool map_error_modelled() {
+    bool modelled = false;
+    for_each_channel([&](auto& c) {
+      using C = std::decay_t<decltype(c)>;
+      if constexpr (geometric_v<C> && models_map_error<C>::value) {
+        modelled = modelled || c.models_map_error();
+      }
+    });
+    return modelled;
+  }
+
   template <UpdateStage S, class C>
   static decltype(auto) in_stage(C& c) {
-    if constexpr (in_stage_v<C, S>) {
+    if constexpr (in_stage_v<C, S> && !(kSharedMapError && in_map_group_v<C>)) {
       return (c);
     } else {
       return OutOfStage{};
@@ -405,7 +479,13 @@ class Odometry {
   template <UpdateStage S>
   UpdateResult<State::kDof> update_stage() {
     return std::apply(
-        [this](auto&... c) { return filter_->update(config_.ieskf, in_stage<S>(c)...); },
+        [this](auto&... c) {
+          if constexpr (S == UpdateStage::kGeometric && kSharedMapError) {
+            return filter_->update(config_.ieskf, SharedMapError{this}, in_stage<S>(c)...);
+          } else {
+            return filter_->update(config_.ieskf, in_stage<S>(c)...);
+          }
+        },
         channels_);
   }
 
@@ -466,8 +546,17 @@ class Odometry {
     // outside LIVR / LIVRW, and its points (10× the LiDAR's range noise) would otherwise enter the
     // planes the LiDAR matches (on the LIV clip: 20,900 radar points in the map, AvgErr 0.045 m
     // against LIV's 0.036 m with the same channels on).
+    // Radar points go in only while no LiDAR scan is in use, unless radar.insert_beside_lidar
+    // (radar_channel_config.hpp).
+    const bool modelled = map_error_modelled();
     for_each_channel([&](auto& c) {
-      if (c.weight() > 0.0) inserted += c.insert(map_, filter_->state(), P_pose);
+      using C = std::decay_t<decltype(c)>;
+      bool beside = true;
+      if constexpr (kSharedMapError && geometric_v<C> && shares_map_error<C>::value &&
+                    !models_map_error<C>::value) {
+        beside = !modelled || c.inserts_beside_map_model();
+      }
+      if (c.weight() > 0.0 && beside) inserted += c.insert(map_, filter_->state(), P_pose);
     });
     map_.update_local_map(filter_->state().template get<nav::p_G_I>());
     result.map_written = true;

@@ -59,6 +59,11 @@ struct RadarChannelConfig {
   bool static_points_only = true;
   /// Insert the frame's static radar points into the shared map (only after a usable update).
   bool insert_into_map = true;
+  /// Insert them also on frames whose LiDAR scan was used. False: only while the LiDAR is blind
+  /// (no scan, too few matches, switched off), so the radar's 0.1 m / 1° points do not enter the
+  /// planes the LiDAR builds and matches (on smoke: `livr` 0.042 m, NEES 11 with them; 0.022 m,
+  /// NEES 1.7 without).
+  bool insert_beside_lidar = false;
   DegeneracyAwareConfig degeneracy;  ///< the degeneracy-aware update of this channel
 
   /// Throws std::invalid_argument naming the key and the value.

@@ -116,15 +116,26 @@ class RadarPointChannel {
   /// Measurement model of IteratedEskf::update(): re-associates at iterate x (iteration 0 reuses
   /// prepare()'s association), Cauchy weights, the pose block, the projection.
   void accumulate(const State& x, int iteration, InformationAccumulator<State>& acc) {
-    if (suppressed_ || !(weight_ > 0.0) || map_ == nullptr) return;
+    PoseInformation info;
+    if (!pose_information(x, iteration, info)) return;
+    acc.template add_information<PoseComponents>(info.H, info.g, info.cost, info.rows, info.rows);
+  }
+
+  /// The same rows as accumulate(), added to `sum` instead of the filter: what the odometry hands
+  /// to the LiDAR channel when both match against one map, so that its map error is counted once
+  /// (odometry.hpp). False when the channel adds nothing at x.
+  bool pose_information(const State& x, int iteration, PoseInformation& sum) {
+    if (suppressed_ || !(weight_ > 0.0) || map_ == nullptr) return false;
     if (iteration > 0) associate(x);
     const PointPlaneBlock b = point_plane_block(
         assoc_, x.template get<nav::R_G_I>(), x.template get<nav::p_G_I>(), config().cauchy_scale);
     final_matched_ = b.rows;
-    if (b.rows == 0) return;
-    const Matrix6 Hp = projection_.project_information(weight_ * b.H);
-    const Vector6 gp = projection_.project_gradient(weight_ * b.g);
-    acc.template add_information<PoseComponents>(Hp, gp, weight_ * b.cost, b.rows, b.rows);
+    if (b.rows == 0) return false;
+    sum.H += projection_.project_information(weight_ * b.H);
+    sum.g += projection_.project_gradient(weight_ * b.g);
+    sum.cost += weight_ * b.cost;
+    sum.rows += b.rows;
+    return true;
   }
 
   /// After the update: the report's final counts.
@@ -159,6 +170,9 @@ class RadarPointChannel {
     stats_.points_inserted += ins.inserted;
     return ins.inserted;
   }
+
+  /// Whether insert() may run on a frame whose map-error channel (the LiDAR) was in use.
+  bool inserts_beside_map_model() const { return config().insert_beside_lidar; }
 
   /// The static points of the last frame in I at its end [m].
   const std::vector<Vec3d>& points_I() const { return p_I_; }
