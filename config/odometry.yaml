@@ -351,6 +351,9 @@ odometry:
     leave_frames: 10
     # Camera weight while D_V = 1 (LIVR, LIVRW).
     camera_weight_degraded: 0.3
+    # full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and reported, the mode follows
+    #   D_G only; on the simulated mine LIVR in the smoke cost accuracy, docs/lio.md).
+    switch_on_visual: false
   # Tracking health: tracking / degraded / lost, recovery.
   tracking:
     # [frames] Frames without a usable update before lost.

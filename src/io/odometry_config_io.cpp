@@ -447,6 +447,11 @@ void visit_config(V& v, OdometryFileConfig& f) {
                 {"frames", "Consecutive frames back past the hysteresis band to clear it."});
       v.number("camera_weight_degraded", p.camera_weight_degraded, closed(0.0, 1.0),
                {"", "Camera weight while D_V = 1 (LIVR, LIVRW)."});
+      v.flag("switch_on_visual", p.switch_on_visual,
+             {"",
+              "full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and "
+              "reported, the mode follows D_G only; on the simulated mine LIVR in the smoke "
+              "cost accuracy, docs/lio.md)."});
     });
 
     v.section("tracking", "Tracking health: tracking / degraded / lost, recovery.", [&] {

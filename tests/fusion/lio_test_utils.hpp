@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the fusion tests: run LIO on a simulated scenario and score it.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,20 @@ inline LioConfig config_for(const Scenario& sc) {
   c.lidar.noise.range_sigma_m = sc.calibration.noise.lidar_range_m;
   c.lidar.noise.bearing_sigma_deg = sc.calibration.noise.lidar_bearing_rad * 180.0 / M_PI;
   return c;
+}
+
+/// The true pose track over [t0, t1] (± 20 ms, 400 Hz knots): what the truth tests undistort
+/// and time their measurements with.
+inline PoseTrack truth_track(const Trajectory& traj, double t0, double t1) {
+  PoseTrack track;
+  for (double t = t0 - 0.02; t <= t1 + 0.02; t += 0.0025) {
+    const TrajectoryState s = traj.at(std::max(0.0, t));
+    TrackKnot k;
+    k.t = t;
+    k.R_G_I = s.R_G_I, k.p_G_I = s.p_G_I, k.v_G = s.v_G, k.omega_I = s.omega_I, k.acc_G = s.a_G;
+    track.push_back(k);
+  }
+  return track;
 }
 
 /// Pose of an Isometry.

@@ -24,18 +24,6 @@
 namespace fire_livwo {
 namespace {
 
-PoseTrack truth_track(const Trajectory& traj, double t0, double t1) {
-  PoseTrack track;
-  for (double t = t0 - 0.02; t <= t1 + 0.02; t += 0.0025) {
-    const TrajectoryState s = traj.at(std::max(0.0, t));
-    TrackKnot k;
-    k.t = t;
-    k.R_G_I = s.R_G_I, k.p_G_I = s.p_G_I, k.v_G = s.v_G, k.omega_I = s.omega_I, k.acc_G = s.a_G;
-    track.push_back(k);
-  }
-  return track;
-}
-
 // Diagnostic overrides (for experiments, never set in CI): FIRE_LIVWO_CAMERA_TRUTH_SCENARIO (a
 // scenario file), _SIGMA_P / _SIGMA_R (the prior's σ, m / rad), _SIGMA_U (patch_position_sigma_px),
 // _SIGMA_GREY (the second test's σ_grey).
@@ -96,7 +84,7 @@ TEST(CameraTruth, PreAlignmentAtTheTruthIsUnbiased) {
       constexpr int r0 = LivState::offset<nav::R_G_I>(), p0 = LivState::offset<nav::p_G_I>();
       P.block<3, 3>(r0, r0) = Mat3d::Identity() * sigma_r * sigma_r;
       P.block<3, 3>(p0, p0) = Mat3d::Identity() * sigma_p * sigma_p;
-      const PoseTrack track = truth_track(sim.trajectory(), frame.t_begin, frame.t_end);
+      const PoseTrack track = test::truth_track(sim.trajectory(), frame.t_begin, frame.t_end);
       ChannelContext<LivState> ctx;
       ctx.frame = &frame;
       ctx.track = &track;

@@ -28,6 +28,7 @@ TEST(ModePolicy, FixedModesIgnoreTheDetectors) {
 TEST(ModePolicy, AdaptiveFollowsThePaper) {
   ModePolicyConfig c;
   c.mode = FusionMode::kAdaptive;
+  c.switch_on_visual = true;
   c.enter_frames = 1;
   c.leave_frames = 1;
   ModePolicy p(c);
@@ -46,6 +47,27 @@ TEST(ModePolicy, AdaptiveFollowsThePaper) {
   EXPECT_EQ(p.decide(r).mode, FusionMode::kLivrw);
   r.o_v = 0.9;
   EXPECT_EQ(p.decide(r).mode, FusionMode::kLivw);
+}
+
+TEST(ModePolicy, WithoutVisualSwitchingDvIsReportedButTheModeFollowsDgOnly) {
+  ModePolicyConfig c;  // switch_on_visual = false: the default
+  c.mode = FusionMode::kAdaptive;
+  c.enter_frames = 1;
+  c.leave_frames = 1;
+  ModePolicy p(c);
+  ObservabilityReadings r;
+  r.o_g_threshold = 40.0;
+  r.o_g = 5.0;
+  r.o_v = 0.1;
+  ModeDecision d = p.decide(r);
+  EXPECT_TRUE(d.visual_degenerate);
+  EXPECT_EQ(d.mode, FusionMode::kLiv);
+  EXPECT_EQ(d.weights[ChannelKind::kCamera], 1.0);
+  EXPECT_EQ(d.weights[ChannelKind::kDoppler], 0.0);
+  r.o_g = 100.0;
+  d = p.decide(r);
+  EXPECT_TRUE(d.visual_degenerate);
+  EXPECT_EQ(d.mode, FusionMode::kLivw);
 }
 
 TEST(ModePolicy, NoChatteringAtANoisyBoundary) {

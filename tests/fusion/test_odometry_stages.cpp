@@ -365,6 +365,7 @@ TEST(OdometryStages, TheCameraObservabilityDrivesTheAdaptivePolicy) {
   // frames → LIVR (camera down-weighted); clear again for leave_frames → LIV.
   LioConfig c;
   c.policy.mode = FusionMode::kAdaptive;
+  c.policy.switch_on_visual = true;
   CameraOdometry odo(c, Geometric(Vec3::Zero(), 0.05), Appearance(kCameraTarget, 0.005, true));
   const std::vector<LioFrame> frames = static_frames(60);
   std::vector<FusionMode> modes;

@@ -16,6 +16,7 @@
 #include <fire_livwo/sim/simulator.hpp>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -27,18 +28,6 @@
 
 namespace fire_livwo {
 namespace {
-
-PoseTrack truth_track(const Trajectory& traj, double t0, double t1) {
-  PoseTrack track;
-  for (double t = t0 - 0.02; t <= t1 + 0.02; t += 0.0025) {
-    const TrajectoryState s = traj.at(std::max(0.0, t));
-    TrackKnot k;
-    k.t = t;
-    k.R_G_I = s.R_G_I, k.p_G_I = s.p_G_I, k.v_G = s.v_G, k.omega_I = s.omega_I, k.acc_G = s.a_G;
-    track.push_back(k);
-  }
-  return track;
-}
 
 // Diagnostic overrides (for experiments, never set in CI): FIRE_LIVWO_RADAR_TRUTH_SCENARIO (a
 // scenario file), _FRAMES (how many frames, 0: all).
@@ -87,6 +76,7 @@ TEST(RadarTruth, PointToPlaneResidualsAtTheTruthAreConsistent) {
   int gated_out = 0, offered = 0;
   Eigen::Matrix<double, 6, 1> step_sum = Eigen::Matrix<double, 6, 1>::Zero(), step_sq = step_sum;
   int steps = 0;
+  Moments nees;  // of the radar-only step against the channel's own information
   PointPlaneAssociationOptions assoc;
   assoc.variance_floor_m2 = rc.residual_variance_floor_m2;
   assoc.include_plane_pose_term = true;
@@ -101,7 +91,7 @@ TEST(RadarTruth, PointToPlaneResidualsAtTheTruthAreConsistent) {
       x.get<nav::v_G>() = s.v_G;
       Eigen::Matrix<double, NavState::kDof, NavState::kDof> P =
           Eigen::Matrix<double, NavState::kDof, NavState::kDof>::Identity() * 1e-10;
-      const PoseTrack track = truth_track(sim.trajectory(), frame.t_begin, frame.t_end);
+      const PoseTrack track = test::truth_track(sim.trajectory(), frame.t_begin, frame.t_end);
       ChannelContext<NavState> ctx;
       ctx.frame = &frame;
       ctx.track = &track;
@@ -145,6 +135,13 @@ TEST(RadarTruth, PointToPlaneResidualsAtTheTruthAreConsistent) {
           d.head<3>() *= 1e3;  // mrad
           d.tail<3>() *= 1e3;  // mm
           step_sum += d, step_sq += d.cwiseAbs2(), ++steps;
+          // What the channel claims about its own solution: dᵀ H d is χ²(6) when H is honest
+          // (frames where the projection kept every direction).
+          const Eigen::Matrix<double, 6, 1> d_si = ldlt.solve(g);
+          if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(H).eigenvalues()(0) >
+              1.0) {
+            nees.add(d_si.dot(H * d_si));
+          }
         }
       }
       lidar.insert(map, x, P.block<6, 6>(0, 0));
@@ -172,10 +169,16 @@ TEST(RadarTruth, PointToPlaneResidualsAtTheTruthAreConsistent) {
       "                                   rms  rot [%.2f %.2f %.2f] mrad, "
       "pos [%.1f %.1f %.1f] mm\n",
       rms(0), rms(1), rms(2), rms(3), rms(4), rms(5));
+  std::printf(
+      "its NEES against the channel's information: mean %.1f over %.0f full-rank "
+      "frames (6 if honest)\n",
+      nees.mean(), nees.n);
   if (std::getenv("FIRE_LIVWO_RADAR_TRUTH_SCENARIO") != nullptr) return;  // an experiment
   // Measured (lio_tunnel, 150 frames): 24 854 surface rows, mean z -0.004, rms z 0.743; 920
   // ghosts passing as static, rms z 1.05; step mean rot [0.03 -0.49 0.78] mrad, pos [4.2 2.5
-  // -1.6] mm over rms [0.31 1.94 1.55] mrad, [10.6 13.3 14.4] mm.
+  // -1.6] mm over rms [0.31 1.94 1.55] mrad, [10.6 13.3 14.4] mm. On mine.yaml (1 100 frames,
+  // s = 0–33 m with Tunnel1's smoke): surface rms z 0.62, mean -0.006; the step's NEES against
+  // the channel's own information 1.2 over its 145 full-rank frames (conservative).
   const Moments& surface = by_label[static_cast<int>(PointLabel::kSurface)];
   ASSERT_GT(surface.n, 5000);
   EXPECT_LT(std::abs(surface.mean()), 0.1);  // unbiased

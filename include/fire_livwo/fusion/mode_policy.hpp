@@ -4,7 +4,8 @@
 /// numbers, not measurements, and is tested alone.
 ///
 ///   nominal                 LIV   (LiDAR + camera)
-///   D_V = 1                 LIVR  (radar geometry and Doppler on, camera down-weighted)
+///   D_V = 1                 LIVR  (radar geometry and Doppler on, camera down-weighted; only
+///                                  with switch_on_visual, off by default)
 ///   D_G = 1                 LIVW  (wheel on)
 ///   D_V = 1 and D_G = 1     LIVRW
 /// Fixed modes (ablations, the paper's Table II rows) ignore the detectors: `lio`, `liv`/`base`,
@@ -88,6 +89,11 @@ struct ModePolicyConfig {
   int enter_frames = 3;   ///< consecutive frames beyond the threshold to set a flag
   int leave_frames = 10;  ///< consecutive frames back past the hysteresis band to clear it
   double camera_weight_degraded = 0.3;  ///< camera weight while D_V = 1 (LIVR, LIVRW)
+  /// `full`: D_V = 1 switches to LIVR / LIVRW. False: D_V is computed and reported, the mode
+  /// follows D_G only (LIV / LIVW). Off by default: on the simulated mine LIVR in Tunnel1's smoke
+  /// cost accuracy (AvgErr 2.04 m with it, 0.89 m without; docs/lio.md), the lamp-lit camera
+  /// still helping there while the radar channels let the heading drift.
+  bool switch_on_visual = false;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
@@ -191,9 +197,9 @@ class ModePolicy {
     d.geometric_degenerate = d_g_.on();
     d.mode = config_.mode;
     if (config_.mode == FusionMode::kAdaptive) {
-      d.mode = d.visual_degenerate
-                   ? (d.geometric_degenerate ? FusionMode::kLivrw : FusionMode::kLivr)
-                   : (d.geometric_degenerate ? FusionMode::kLivw : FusionMode::kLiv);
+      const bool visual = d.visual_degenerate && config_.switch_on_visual;
+      d.mode = visual ? (d.geometric_degenerate ? FusionMode::kLivrw : FusionMode::kLivr)
+                      : (d.geometric_degenerate ? FusionMode::kLivw : FusionMode::kLiv);
     }
     d.weights = weights_of(d.mode);
     d.switched = has_previous_ && d.mode != previous_;
