@@ -91,6 +91,21 @@ if(EXISTS "${ti}" AND FIRE_LIVWO_HAVE_ROSBAG_STORAGE)
   set_tests_properties(cli_run_rio_on_the_real_ti_bag PROPERTIES
     PASS_REGULAR_EXPRESSION
     "mode +rio +\\(completed\\).*0 lost.*radar +408 scans \\(201 moving, 207 zero velocity")
+  # The same two through the bag preset (config/presets/ti_mmwave_rospkg.yaml), the form every
+  # dataset preset takes: nothing TI-specific beyond the file.
+  set(ti_preset "${PROJECT_SOURCE_DIR}/config/presets/ti_mmwave_rospkg.yaml")
+  add_test(NAME cli_ego_velocity_on_the_real_ti_bag_with_its_preset
+           COMMAND fire_livwo_cli ego-velocity --bag "${ti}" --config "${ti_preset}"
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/ti_ego_velocity_preset.csv")
+  set_tests_properties(cli_ego_velocity_on_the_real_ti_bag_with_its_preset PROPERTIES
+    PASS_REGULAR_EXPRESSION
+    "scans +412 \\(usable 412: moving 201, zero velocity 211.*mean v_x +\\+0\\.5[0-9][0-9] m/s")
+  add_test(NAME cli_run_rio_on_the_real_ti_bag_with_its_preset
+           COMMAND fire_livwo_cli run --mode rio --bag "${ti}" --config "${ti_preset}" --no-figures
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/ti_rio_preset")
+  set_tests_properties(cli_run_rio_on_the_real_ti_bag_with_its_preset PROPERTIES
+    PASS_REGULAR_EXPRESSION
+    "preset [^\n]*ti_mmwave_rospkg\\.yaml.*mode +rio +\\(completed\\).*0 lost.*radar +408 scans \\(201 moving, 207 zero velocity")
   add_test(NAME cli_ego_velocity_names_the_missing_doppler_field
            COMMAND fire_livwo_cli ego-velocity --bag "${ti}" --config "${data}/radar_wrong_field.yaml"
                    --out "${CMAKE_CURRENT_BINARY_DIR}/ti_wrong_field.csv")

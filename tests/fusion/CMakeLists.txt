@@ -62,6 +62,17 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
                      -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_base_bag
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_base.cmake)
+    # The bag path against the in-process run: `all` (the five sensors) on the LIV clip, 12 s,
+    # simulated into a bag and replayed, the trajectory within 1e-9 m of the in-process run's.
+    find_program(FIRE_LIVWO_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+    find_program(FIRE_LIVWO_PYTHON3 NAMES python3)
+    if(FIRE_LIVWO_PYTHON3)
+      add_test(NAME fire_livwo_run_bag_replay_matches_in_process
+               COMMAND ${FIRE_LIVWO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_bag_replay.py
+                       --cli $<TARGET_FILE:fire_livwo_cli>
+                       --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
+                       --mode all --max-time 12 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bag_replay)
+    endif()
     add_test(NAME fire_livwo_run_full_clip
              COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
                      -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
