@@ -1,6 +1,7 @@
 // The radar front-end configuration file (radar_config_io.hpp), read with the strict YAML reader.
 #include <fire_livwo/io/radar_config_io.hpp>
 
+#include <array>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -16,9 +17,32 @@ namespace io_detail {
 
 void read_radar_front_end(YamlMap& root, RadarConfig& c) {
   YamlMap f = root.child("fields");
-  c.fields.x = f.text_or("x", c.fields.x);
-  c.fields.y = f.text_or("y", c.fields.y);
-  c.fields.z = f.text_or("z", c.fields.z);
+  // Either Cartesian x y z or spherical range azimuth elevation (radar_cloud_decoder.hpp).
+  const bool spherical = f.optional("range").IsDefined();
+  static const std::array<const char*, 3> kCartesian{"x", "y", "z"};
+  static const std::array<const char*, 3> kSpherical{"azimuth", "elevation", "angle_unit"};
+  for (const char* k : spherical ? kCartesian : kSpherical) {
+    const YAML::Node n = f.optional(k);
+    if (n.IsDefined()) {
+      f.fail(f.key_path(k), yaml_text(n),
+             spherical ? "not read with fields.range (the spherical layout: range, azimuth, "
+                         "elevation)"
+                       : "needs fields.range (the spherical layout: range, azimuth, elevation)");
+    }
+  }
+  if (spherical) {
+    c.fields.range = f.text("range");
+    c.fields.azimuth = f.text_or("azimuth", c.fields.azimuth);
+    c.fields.elevation = f.text_or("elevation", c.fields.elevation);
+    if (f.optional("angle_unit").IsDefined()) {
+      c.fields.angle_unit = f.choice<AngleUnit>(
+          "angle_unit", {{"rad", AngleUnit::kRadian}, {"deg", AngleUnit::kDegree}});
+    }
+  } else {
+    c.fields.x = f.text_or("x", c.fields.x);
+    c.fields.y = f.text_or("y", c.fields.y);
+    c.fields.z = f.text_or("z", c.fields.z);
+  }
   c.fields.doppler = f.text("doppler");
   c.fields.power = f.text_or("power", c.fields.power);
   if (f.optional("doppler_sign").IsDefined()) {

@@ -48,6 +48,34 @@ TEST(RadarConfig, ShippedTiConfigLoads) {
   EXPECT_DOUBLE_EQ(c.bag.stamp_offset_s, 0.00925);
 }
 
+TEST(RadarConfig, SphericalFieldsAreReadAndCheckedAgainstTheCartesianOnes) {
+  const RadarConfig c = parse_radar_config(
+      "bag: {radar_topic: /ars548}\n"
+      "fields: {range: range, azimuth: az, elevation: el, angle_unit: deg, doppler: velocity}\n",
+      "ars548.yaml");
+  EXPECT_TRUE(c.fields.spherical());
+  EXPECT_EQ(c.fields.range, "range");
+  EXPECT_EQ(c.fields.azimuth, "az");
+  EXPECT_EQ(c.fields.elevation, "el");
+  EXPECT_EQ(c.fields.angle_unit, AngleUnit::kDegree);
+  const RadarConfig d =
+      parse_radar_config("bag: {radar_topic: /r}\nfields: {range: r, doppler: v}\n", "ars548.yaml");
+  EXPECT_EQ(d.fields.azimuth, "azimuth");
+  EXPECT_EQ(d.fields.elevation, "elevation");
+  EXPECT_EQ(d.fields.angle_unit, AngleUnit::kRadian);
+  EXPECT_FALSE(
+      parse_radar_config("bag: {radar_topic: /r}\nfields: {doppler: v}\n", "x").fields.spherical());
+  EXPECT_NE(error_of("bag: {radar_topic: /r}\nfields: {range: r, x: px, doppler: v}\n")
+                .find("radar.yaml: key 'fields.x' = 'px': not read with fields.range"),
+            std::string::npos);
+  EXPECT_NE(error_of("bag: {radar_topic: /r}\nfields: {azimuth: az, doppler: v}\n")
+                .find("key 'fields.azimuth' = 'az': needs fields.range"),
+            std::string::npos);
+  EXPECT_NE(error_of("bag: {radar_topic: /r}\nfields: {range: r, angle_unit: grad, doppler: v}\n")
+                .find("key 'fields.angle_unit' = 'grad': must be one of rad, deg"),
+            std::string::npos);
+}
+
 TEST(RadarConfig, UnknownKeysAndBadValuesAreErrorsNamingThem) {
   const std::string head = "bag: {radar_topic: /r}\nfields: {doppler: velocity}\n";
   EXPECT_NE(error_of(head + "filter: {max_range: 50}\n")

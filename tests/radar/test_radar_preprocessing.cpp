@@ -79,6 +79,71 @@ TEST(RadarPreprocessing, TiLayoutIsDecodedByFieldNameAndSign) {
   EXPECT_EQ(s.points[1].p_R, Eigen::Vector3f(5.0f, -2.0f, 0.0f));
 }
 
+/// A Continental ARS548 driver's cloud: float32 azimuth, azimuthSTD, elevation, elevationSTD,
+/// range, rangeSTD, velocity, velocitySTD at 0, 4, …, 28 and int8 rcs at 32; point_step 33
+/// (packed), no x y z. Each point: {azimuth, elevation, range, velocity} in the given angle unit,
+/// rcs 7.
+PointCloudMessage ars548_cloud(const std::vector<std::array<float, 4>>& pts) {
+  PointCloudMessage c;
+  c.t = 2.0;
+  c.width = static_cast<std::uint32_t>(pts.size());
+  c.point_step = 33;
+  c.row_step = c.width * c.point_step;
+  c.fields = {{"azimuth", 0, 7, 1},       {"azimuthSTD", 4, 7, 1},   {"elevation", 8, 7, 1},
+              {"elevationSTD", 12, 7, 1}, {"range", 16, 7, 1},       {"rangeSTD", 20, 7, 1},
+              {"velocity", 24, 7, 1},     {"velocitySTD", 28, 7, 1}, {"rcs", 32, 1, 1}};
+  c.data.assign(c.row_step, 0);
+  const std::uint32_t offsets[4] = {0, 8, 16, 24};
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    for (int k = 0; k < 4; ++k) {
+      std::memcpy(c.data.data() + i * 33 + offsets[k], &pts[i][static_cast<std::size_t>(k)], 4);
+    }
+    c.data[i * 33 + 32] = 7;
+  }
+  return c;
+}
+
+TEST(RadarPreprocessing, SphericalLayoutIsConvertedToThePositionInR) {
+  RadarFieldMapping m;
+  m.range = "range";  // azimuth, elevation: the default names
+  m.doppler = "velocity";
+  m.power = "rcs";
+  const float az = 0.3f, el = -0.1f, r = 10.0f;
+  RadarScan s;
+  decode_radar_cloud(ars548_cloud({{az, el, r, -1.25f}, {0.0f, 0.0f, 4.0f, 0.5f}}), m, s);
+  ASSERT_EQ(s.points.size(), 2u);
+  const Eigen::Vector3f expected(r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az),
+                                 r * std::sin(el));
+  EXPECT_LT((s.points[0].p_R - expected).norm(), 1e-5f) << s.points[0].p_R.transpose();
+  EXPECT_GT(s.points[0].p_R.y(), 0.0f);  // positive azimuth: to the left (y)
+  EXPECT_LT(s.points[0].p_R.z(), 0.0f);  // negative elevation: below
+  EXPECT_NEAR(s.points[0].p_R.norm(), r, 1e-5f);
+  EXPECT_EQ(s.points[1].p_R, Eigen::Vector3f(4.0f, 0.0f, 0.0f));
+  EXPECT_EQ(s.points[0].doppler, -1.25f);
+  EXPECT_EQ(s.points[0].power, 7.0f);
+  // Degrees.
+  m.angle_unit = AngleUnit::kDegree;
+  decode_radar_cloud(ars548_cloud({{90.0f, 0.0f, 2.0f, 0.0f}, {0.0f, 30.0f, 2.0f, 0.0f}}), m, s);
+  EXPECT_LT((s.points[0].p_R - Eigen::Vector3f(0.0f, 2.0f, 0.0f)).norm(), 1e-5f);
+  EXPECT_LT((s.points[1].p_R - Eigen::Vector3f(std::sqrt(3.0f), 0.0f, 1.0f)).norm(), 1e-5f);
+  // A NaN range stays NaN (the filter drops and counts it).
+  decode_radar_cloud(ars548_cloud({{0.1f, 0.0f, std::numeric_limits<float>::quiet_NaN(), 0.0f}}), m,
+                     s);
+  EXPECT_FALSE(s.points[0].p_R.allFinite());
+  // A missing spherical field is named with the fields the cloud has; a Cartesian mapping on
+  // this cloud names x.
+  m.range = "r";
+  const std::string e = error_of([&] { decode_radar_cloud(ars548_cloud({}), m, s, "'/ars548'"); });
+  EXPECT_NE(e.find("'/ars548': no range field 'r' (the cloud has: azimuth azimuthSTD elevation "
+                   "elevationSTD range rangeSTD velocity velocitySTD rcs)"),
+            std::string::npos)
+      << e;
+  RadarFieldMapping cart;
+  cart.doppler = "velocity";
+  EXPECT_NE(error_of([&] { decode_radar_cloud(ars548_cloud({}), cart, s); }).find("no x field 'x'"),
+            std::string::npos);
+}
+
 TEST(RadarPreprocessing, MalformedCloudsGiveErrorsNamingMessageFieldAndValue) {
   const PointCloudMessage c = ti_cloud({{3.0f, 1.0f, 0.5f, 20.0f, -0.7f}});
   RadarScan s;
