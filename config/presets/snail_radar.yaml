@@ -1,8 +1,11 @@
 # SNAIL-Radar (Continental ARS548, Oculii Eagle, Hesai XT32, Xsens MTi IMU; tunnels).
 # From ../shared/REFERENCES.md: the sensor set and the radars' field sets (Eagle `Doppler Power
-# Range Alpha Beta` with x y z; ARS548 `v r RCS azimuth elevation`). The Eagle is read here:
-# the ARS548 cloud's x/y/z layout is not known from the references (the radar decoder needs
-# x, y, z). The Hesai driver's per-point `timestamp` is float64 absolute seconds (time_field auto
+# Range Alpha Beta` with x y z; ARS548 `v r RCS azimuth elevation`). The Eagle is read here.
+# The ARS548 publishes no x y z; to read it instead, replace the radar section's fields with the
+# spherical layout (docs/radar.md; angle unit and Doppler sign UNVERIFIED):
+#   fields: {range: r, azimuth: azimuth, elevation: elevation, angle_unit: rad, doppler: v,
+#            power: RCS}
+# The Hesai driver's per-point `timestamp` is float64 absolute seconds (time_field auto
 # picks it; Hesai's header stamp is the scan end in some driver versions: scan_stamp end is
 # harmless for absolute point times, it matters only without them).
 # UNVERIFIED (no SNAIL-Radar bag was available here): every topic name, the IMU's unit, the
