@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: installs what is missing, builds (Release) and runs the
 # odometry on the simulated mine (the paper's three tunnels, smoke and degenerate corridor),
-# simulated in-process once and fanned out to every available mode (full, lio, livw, livr, rio),
-# then prints each mode's scores and the comparison table (the paper's Table II analogue).
+# simulated in-process once and fanned out to every available mode (full, base, lio, livw, livr,
+# livrw, rio, all; without the vision module the camera modes are left out), then prints each
+# mode's scores and the comparison table (the paper's Table II analogue).
 #   bash scripts/main.sh [--out DIR] [more `fire_livwo run` options]
-# The camera modes join the table when the vision channel lands; the command stays the same.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$root/out/main"

@@ -257,6 +257,9 @@ void draw_axes(cv::Mat& img, const PlotAxes& a, const std::string& x_label,
   if (!y_label.empty()) vertical_text(img, y_label, {r.x - 62, r.y + r.height / 2}, kLabelFont);
 }
 
+/// The width a legend entry takes (its mark, its text and the gap after it).
+int legend_entry_width(const std::string& label) { return 32 + text_width(label, kTickFont) + 22; }
+
 /// A legend entry: a short line (or a box when `box`) and its text; returns the x after it.
 int legend_entry(cv::Mat& img, int x, int y, const cv::Scalar& colour, const std::string& label,
                  bool box = false, int thickness = 3) {
@@ -267,8 +270,23 @@ int legend_entry(cv::Mat& img, int x, int y, const cv::Scalar& colour, const std
     cv::line(img, {x, y - 5}, {x + 26, y - 5}, colour, thickness);
   }
   text(img, label, {x + 32, y}, kTickFont);
-  return x + 32 + text_width(label, kTickFont) + 22;
+  return x + legend_entry_width(label);
 }
+
+/// A legend laid out in rows: an entry that would cross the figure's right margin starts a new
+/// row (8 modes with their scores do not fit in one row of a 1400 px figure).
+struct LegendCursor {
+  int x = 20;
+  int y = 64;
+  int rows = 1;
+  static constexpr int kRowHeight = 26;
+  /// Moves to a new row when `width` more pixels do not fit before `right`.
+  void fit(int width, int right) {
+    if (x > 20 && x + width > right) x = 20, y += kRowHeight, ++rows;
+  }
+  /// Extra height the rows below the first take.
+  int extra_height() const { return (rows - 1) * kRowHeight; }
+};
 
 void no_data(cv::Mat& img, const PlotAxes& a, const std::string& why) {
   const int w = text_width(why, kLabelFont);
@@ -408,9 +426,13 @@ TrajectoryFigure draw_trajectories(const std::string& path, const std::vector<Fi
             (runs.empty() ? std::string() : runs[0].source);
   }
   text(img, title, {20, 32}, kTitleFont, kBlack, 2);
-  int lx = 20;
-  const int ly = 64;
-  if (truth_taken) lx = legend_entry(img, lx, ly, sc(FigureColours::kTruth), "ground truth");
+  LegendCursor lc;
+  const int legend_right = kFigureWidth - 20;
+  const auto entry = [&](const cv::Scalar& colour, const std::string& label) {
+    lc.fit(legend_entry_width(label), legend_right);
+    lc.x = legend_entry(img, lc.x, lc.y, colour, label);
+  };
+  if (truth_taken) entry(sc(FigureColours::kTruth), "ground truth");
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const Bgr c = per_mode_colours ? mode_colour(runs[k].mode) : FigureColours::kEstimate;
     std::string label = per_mode_colours ? runs[k].mode : "estimate (" + runs[k].mode + ")";
@@ -425,21 +447,24 @@ TrajectoryFigure draw_trajectories(const std::string& path, const std::vector<Fi
         label += " " + fmt("%.2f", runs[k].avg_err_m) + " m";
       }
     }
-    lx = legend_entry(img, lx, ly, sc(c), label);
+    entry(sc(c), label);
   }
-  cv::circle(img, {lx + 8, ly - 5}, 6, sc(FigureColours::kTruth), 2, cv::LINE_8);
-  text(img, "start", {lx + 22, ly}, kTickFont);
-  lx += 22 + text_width("start", kTickFont) + 22;
+  lc.fit(22 + text_width("start", kTickFont) + 22, legend_right);
+  cv::circle(img, {lc.x + 8, lc.y - 5}, 6, sc(FigureColours::kTruth), 2, cv::LINE_8);
+  text(img, "start", {lc.x + 22, lc.y}, kTickFont);
+  lc.x += 22 + text_width("start", kTickFont) + 22;
   if (std::any_of(runs.begin(), runs.end(), [](const FigureRun& r) { return r.failed; })) {
-    cross(img, {lx + 8, ly - 5}, per_mode_colours ? kBlack : sc(FigureColours::kFailure), 6, 2);
-    text(img, "failure", {lx + 22, ly}, kTickFont);
+    lc.fit(22 + text_width("failure", kTickFont), legend_right);
+    cross(img, {lc.x + 8, lc.y - 5}, per_mode_colours ? kBlack : sc(FigureColours::kFailure), 6, 2);
+    text(img, "failure", {lc.x + 22, lc.y}, kTickFont);
   }
 
   // Layout: a wide route gets the top view across the figure with x(t), y(t) side by side
   // below it; a compact one gets the top view on the left and x(t), y(t) stacked on the right.
   const Range px = rx.padded(0.04, 1.0), py = ry.padded(0.04, 1.0);
   const double aspect = (px.hi - px.lo) / (py.hi - py.lo);
-  constexpr int kLeft = 90, kRight = 30, kTop = 95, kBottom = 70, kGap = 80;
+  constexpr int kLeft = 90, kRight = 30, kBottom = 70, kGap = 80;
+  const int kTop = 95 + lc.extra_height();  // below the legend's rows
   cv::Rect r_top, r_x, r_y;
   if (aspect > 2.2) {
     const int w = kFigureWidth - kLeft - kRight;
@@ -509,7 +534,7 @@ TrajectoryFigure draw_trajectories(const std::string& path, const std::vector<Fi
   }
   if (runs.size() == 1 && runs[0].failed) {
     const std::string why = "failure: " + runs[0].failure_reason;
-    text(img, why, {std::max(lx + 120, kFigureWidth - kRight - text_width(why, kTickFont)), ly},
+    text(img, why, {std::max(lc.x + 120, kFigureWidth - kRight - text_width(why, kTickFont)), lc.y},
          kTickFont, sc(FigureColours::kFailure));
   }
   write_png(path, img);
@@ -594,24 +619,29 @@ DegeneracyFigure write_degeneracy_png(const std::string& path, const FigureRun& 
     }
   }
   std::sort(shaded_modes.begin(), shaded_modes.end());
-  int lx = 20;
-  const int ly = 64;
-  lx = legend_entry(img, lx, ly, sc(FigureColours::kOg), "O_G");
-  if (camera) lx = legend_entry(img, lx, ly, sc(FigureColours::kOv), "O_V");
+  LegendCursor lc;
+  const int legend_right = kFigureWidth - 20;
+  const auto entry = [&](const cv::Scalar& colour, const std::string& label, bool box) {
+    lc.fit(legend_entry_width(label), legend_right);
+    lc.x = legend_entry(img, lc.x, lc.y, colour, label, box);
+  };
+  entry(sc(FigureColours::kOg), "O_G", false);
+  if (camera) entry(sc(FigureColours::kOv), "O_V", false);
   {
-    dashed_line(img, {lx, ly - 5}, {lx + 26, ly - 5}, sc(FigureColours::kThreshold), 2, 8, 4);
-    text(img, "threshold", {lx + 32, ly}, kTickFont);
-    lx += 32 + text_width("threshold", kTickFont) + 22;
+    lc.fit(legend_entry_width("threshold"), legend_right);
+    dashed_line(img, {lc.x, lc.y - 5}, {lc.x + 26, lc.y - 5}, sc(FigureColours::kThreshold), 2, 8,
+                4);
+    text(img, "threshold", {lc.x + 32, lc.y}, kTickFont);
+    lc.x += legend_entry_width("threshold");
   }
-  for (const std::string& m : shaded_modes) {
-    lx = legend_entry(img, lx, ly, sc(mode_shade(m)), "mode " + m, true);
-  }
-  if (switching) lx = legend_entry(img, lx, ly, kWhite, "mode " + nominal + " (nominal)", true);
-  lx = legend_entry(img, lx, ly, sc(FigureColours::kDegraded), "degraded", true);
-  lx = legend_entry(img, lx, ly, sc(FigureColours::kLost), "lost", true);
+  for (const std::string& m : shaded_modes) entry(sc(mode_shade(m)), "mode " + m, true);
+  if (switching) entry(kWhite, "mode " + nominal + " (nominal)", true);
+  entry(sc(FigureColours::kDegraded), "degraded", true);
+  entry(sc(FigureColours::kLost), "lost", true);
 
   // Layout: O_G (and O_V) panels over one x axis, the tracking strip at the bottom.
-  constexpr int kLeft = 90, kRight = 30, kTop = 95, kStrip = 22, kGap = 18, kBottom = 70;
+  constexpr int kLeft = 90, kRight = 30, kStrip = 22, kGap = 18, kBottom = 70;
+  const int kTop = 95 + lc.extra_height();  // below the legend's rows
   const int w = kFigureWidth - kLeft - kRight;
   const int avail = kFigureHeight - kTop - kBottom - kStrip - kGap * (camera ? 2 : 1);
   const int h_g = camera ? avail * 55 / 100 : avail;

@@ -259,6 +259,49 @@ TEST(RunFigures, TrajectoriesDrawsEveryModeInItsColour) {
   EXPECT_NE(mode_colour("full"), mode_colour("lio"));
 }
 
+// Eight modes with their scores (the main job's `--all-modes`) do not fit in one legend row of
+// the 1400 px figure: the legend wraps instead of running off the right edge (it cut `all` off),
+// and the plots move down below it.
+TEST(RunFigures, ALegendOfEveryModeWrapsInsideTheFigure) {
+  std::vector<FigureRun> runs;
+  int k = 0;
+  for (const char* mode : {"full", "base", "lio", "livw", "livr", "livrw", "rio", "all"}) {
+    FigureRun r = synthetic_run();
+    r.mode = mode;
+    r.avg_err_m = 1.234;
+    for (FigureFrame& f : r.frames) f.p = Eigen::Vector3d(f.t, 0.01 * k * f.t, 0.0);
+    if (k == 2 || k == 6) r.failed = true, r.failure_t = 50.0;
+    runs.push_back(r);
+    ++k;
+  }
+  const fs::path p = out_dir() / "trajectories_all_modes.png";
+  const TrajectoryFigure fig = write_trajectories_png(p.string(), runs);
+  const cv::Mat img = read(p);
+  ASSERT_FALSE(img.empty());
+  // Nothing drawn in the right margin of the legend rows (above the plots).
+  const int legend_bottom = fig.top_view.top - 10;
+  ASSERT_GT(legend_bottom, 64);
+  const cv::Mat margin = img(cv::Rect(img.cols - 12, 0, 12, legend_bottom));
+  for (int y = 0; y < margin.rows; ++y) {
+    for (int x = 0; x < margin.cols; ++x) {
+      ASSERT_EQ(margin.at<cv::Vec3b>(y, x), cv::Vec3b(255, 255, 255)) << "at x " << x << " y " << y;
+    }
+  }
+  // The last mode's colour is in the legend (its line), below the first row.
+  bool all_in_legend = false;
+  const Bgr c = mode_colour("all");
+  for (int y = 64 + 10; y < legend_bottom && !all_in_legend; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      if (img.at<cv::Vec3b>(y, x) == cv::Vec3b(c.b, c.g, c.r)) {
+        all_in_legend = true;
+        break;
+      }
+    }
+  }
+  EXPECT_TRUE(all_in_legend);
+  EXPECT_TRUE(colour_at(img, fig.top_view, 80.0, 0.0, mode_colour("full")));
+}
+
 TEST(RunFigures, OutputIsDeterministic) {
   const auto bytes = [](const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
