@@ -66,7 +66,8 @@ LidarTopicConfig read_lidar(YamlMap& m) {
   c.type = choice_or<LidarMessageType>(
       m, "type", c.type,
       {{"sensor_msgs/PointCloud2", LidarMessageType::kPointCloud2},
-       {"livox_ros_driver/CustomMsg", LidarMessageType::kLivoxCustomMsg}});
+       {"livox_ros_driver/CustomMsg", LidarMessageType::kLivoxCustomMsg},
+       {"livox_ros_driver2/CustomMsg", LidarMessageType::kLivox2CustomMsg}});
   c.clock = read_clock(m);
   LidarCloudFormat& f = c.format;
   f.time_field = field_setting(m, "time_field", f.time_field);

@@ -162,10 +162,15 @@ void SensorMessageRouter::Impl::build_routes() {
   }
   if (c.lidar) {
     const int i = add_sensor("lidar", c.lidar->topic);
-    route(c.lidar->topic, Role::kLidar, i,
-          c.lidar->type == LidarMessageType::kPointCloud2 ? ros_type<sensor_msgs::PointCloud2>()
-                                                          : ros_type<io_detail::livox::CustomMsg>(),
-          c.lidar->clock);
+    RosType type = ros_type<sensor_msgs::PointCloud2>();
+    if (c.lidar->type != LidarMessageType::kPointCloud2) {
+      type = ros_type<io_detail::livox::CustomMsg>();
+      // driver2: the same message (and md5sum) under its own package name.
+      if (c.lidar->type == LidarMessageType::kLivox2CustomMsg) {
+        type.datatype = "livox_ros_driver2/CustomMsg";
+      }
+    }
+    route(c.lidar->topic, Role::kLidar, i, type, c.lidar->clock);
   }
   if (c.radar) {
     const RadarBagOptions& b = c.radar->front_end.bag;
@@ -319,7 +324,7 @@ void SensorMessageRouter::Impl::decode(const std::string& topic, const Route& r,
       }
       case Role::kLidar: {
         LidarScan scan;
-        if (cfg.lidar->type == LidarMessageType::kLivoxCustomMsg) {
+        if (cfg.lidar->type != LidarMessageType::kPointCloud2) {  // a Livox CustomMsg
           decode_livox_custom_msg(d, n, scan, what);
           if (!resolve(scan.t, stamp)) return;
           scan.t = stamp;

@@ -27,6 +27,49 @@
 #include "io/io_test_utils.hpp"
 #include "livox_custom_msg.hpp"
 
+// livox_ros_driver2/CustomMsg as Livox's second driver writes it: the driver-1 message under the
+// other package name (its own ROS type here; the md5sum is the same by ROS1's hashing rules).
+namespace fire_livwo::test_livox2 {
+struct CustomMsg : io_detail::livox::CustomMsg {};
+}  // namespace fire_livwo::test_livox2
+
+namespace ros {
+namespace message_traits {
+template <>
+struct MD5Sum<fire_livwo::test_livox2::CustomMsg> {
+  static const char* value() { return MD5Sum<fire_livwo::io_detail::livox::CustomMsg>::value(); }
+  static const char* value(const fire_livwo::test_livox2::CustomMsg&) { return value(); }
+};
+template <>
+struct DataType<fire_livwo::test_livox2::CustomMsg> {
+  static const char* value() { return "livox_ros_driver2/CustomMsg"; }
+  static const char* value(const fire_livwo::test_livox2::CustomMsg&) { return value(); }
+};
+template <>
+struct Definition<fire_livwo::test_livox2::CustomMsg> {
+  static const char* value() {
+    static const std::string text = [] {
+      std::string d = Definition<fire_livwo::io_detail::livox::CustomMsg>::value();
+      const std::string from = "MSG: livox_ros_driver/", to = "MSG: livox_ros_driver2/";
+      d.replace(d.find(from), from.size(), to);
+      return d;
+    }();
+    return text.c_str();
+  }
+  static const char* value(const fire_livwo::test_livox2::CustomMsg&) { return value(); }
+};
+template <>
+struct HasHeader<fire_livwo::test_livox2::CustomMsg> : TrueType {};
+template <>
+struct IsMessage<fire_livwo::test_livox2::CustomMsg> : TrueType {};
+}  // namespace message_traits
+namespace serialization {
+template <>
+struct Serializer<fire_livwo::test_livox2::CustomMsg>
+    : Serializer<fire_livwo::io_detail::livox::CustomMsg> {};
+}  // namespace serialization
+}  // namespace ros
+
 namespace fire_livwo {
 namespace {
 
@@ -279,6 +322,58 @@ sensors:
   EXPECT_EQ(scan.points[2].intensity, 50.0f);
   EXPECT_EQ(scan.points[2].ring, 2);
   EXPECT_FALSE(r.next(m));
+}
+
+TEST(SensorBagReader, LivoxDriver2CustomMsgIsReadAsTheDriver1Message) {
+  TempDir dir;
+  const std::string path = dir.file("livox2.bag");
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    test_livox2::CustomMsg msg;
+    msg.timebase = 1700000000500000000ull;
+    msg.header.stamp = ros::Time().fromNSec(msg.timebase);
+    msg.points.resize(2);
+    for (std::uint32_t i = 0; i < 2; ++i) {
+      msg.points[i].offset_time = 2000000u * i;
+      msg.points[i].x = 3.0f;
+      msg.points[i].y = static_cast<float>(i);
+      msg.points[i].reflectivity = 80;
+      msg.points[i].line = 1;
+    }
+    msg.point_num = 2;
+    bag.write("/livox/lidar", msg.header.stamp, msg);
+    bag.close();
+  }
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Read);
+    rosbag::View v(bag, rosbag::TopicQuery("/livox/lidar"));
+    ASSERT_EQ(v.getConnections().size(), 1u);
+    EXPECT_EQ(v.getConnections()[0]->datatype, "livox_ros_driver2/CustomMsg");
+    EXPECT_EQ(v.getConnections()[0]->md5sum, "e4d6829bdfe657cb6c21a746c86b21a6");
+  }
+  SensorBagReader r(
+      path,
+      parse_sensor_bag_config(
+          "sensors: {lidar: {topic: /livox/lidar, type: livox_ros_driver2/CustomMsg}}", "l2"));
+  Measurement m;
+  ASSERT_TRUE(r.next(m));
+  const auto& scan = std::get<LidarScan>(m);
+  EXPECT_DOUBLE_EQ(scan.t, 1700000000.5);
+  ASSERT_EQ(scan.points.size(), 2u);
+  EXPECT_EQ(scan.points[1].p_L, Eigen::Vector3f(3.0f, 1.0f, 0.0f));
+  EXPECT_FLOAT_EQ(scan.points[1].time_offset, 0.002f);
+  EXPECT_EQ(scan.points[1].intensity, 80.0f);
+  EXPECT_FALSE(r.next(m));
+  // The driver-1 type on this topic is refused naming both types.
+  const std::string e = error_of<std::invalid_argument>([&] {
+    SensorBagReader r1(path, parse_sensor_bag_config("sensors: {lidar: {topic: /livox/lidar, type: "
+                                                     "livox_ros_driver/CustomMsg}}",
+                                                     "l1.yaml"));
+  });
+  EXPECT_NE(e.find("topic '/livox/lidar' holds livox_ros_driver2/CustomMsg, but l1.yaml configures "
+                   "it as livox_ros_driver/CustomMsg"),
+            std::string::npos)
+      << e;
 }
 
 TEST(SensorBagReader, ATopicOfAnotherTypeIsAnErrorNamingBoth) {

@@ -34,8 +34,10 @@ struct ImuTopicConfig {
   std::optional<ImuNoise> noise;  ///< sub-section `noise` (ImuNoise's keys)
 };
 
-/// Message types of a LiDAR topic.
-enum class LidarMessageType { kPointCloud2, kLivoxCustomMsg };
+/// Message types of a LiDAR topic. livox_ros_driver2/CustomMsg (Livox's driver for the HAP and
+/// Mid-360) has the layout of livox_ros_driver/CustomMsg under another package, hence the same
+/// md5sum (ROS1 hashes nested types by their md5sum, not their name): one decoder for both.
+enum class LidarMessageType { kPointCloud2, kLivoxCustomMsg, kLivox2CustomMsg };
 
 /// Section `sensors.lidar`.
 struct LidarTopicConfig {
