@@ -35,6 +35,10 @@ RadarFieldMapping mapping(int which) {
     m.doppler = "v_doppler_mps";
     m.power = "snr_db";
     m.doppler_sign = DopplerSign::kNegativeRangeRate;
+  } else if (which == 3) {  // Continental ARS548 drivers: spherical, no x y z
+    m.range = "range";
+    m.doppler = "velocity";
+    m.power = "rcs";
   } else {  // this library's bags
     m.power = "power";
   }
@@ -42,7 +46,7 @@ RadarFieldMapping mapping(int which) {
 }
 
 void decode_cloud(const PointCloudMessage& cloud) {
-  for (int which = 0; which < 3; ++which) {
+  for (int which = 0; which < 4; ++which) {
     RadarScan scan;
     try {
       decode_radar_cloud(cloud, mapping(which), scan, "fuzz cloud");
