@@ -25,13 +25,18 @@ TEST(ModePolicy, FixedModesIgnoreTheDetectors) {
   EXPECT_TRUE(lio.decide(r).geometric_degenerate);  // still reported
 }
 
-TEST(ModePolicy, AdaptiveFollowsThePaper) {
+/// The adaptive policy without hysteresis (one frame sets or clears a flag).
+ModePolicyConfig immediate_adaptive(bool switch_on_visual) {
   ModePolicyConfig c;
   c.mode = FusionMode::kAdaptive;
-  c.switch_on_visual = true;
+  c.switch_on_visual = switch_on_visual;
   c.enter_frames = 1;
   c.leave_frames = 1;
-  ModePolicy p(c);
+  return c;
+}
+
+TEST(ModePolicy, AdaptiveFollowsThePaper) {
+  ModePolicy p(immediate_adaptive(true));
   ObservabilityReadings r;
   r.o_g_threshold = 40.0;
   r.o_v = 0.9;
@@ -50,11 +55,8 @@ TEST(ModePolicy, AdaptiveFollowsThePaper) {
 }
 
 TEST(ModePolicy, WithoutVisualSwitchingDvIsReportedButTheModeFollowsDgOnly) {
-  ModePolicyConfig c;  // switch_on_visual = false: the default
-  c.mode = FusionMode::kAdaptive;
-  c.enter_frames = 1;
-  c.leave_frames = 1;
-  ModePolicy p(c);
+  EXPECT_FALSE(ModePolicyConfig{}.switch_on_visual);  // the default
+  ModePolicy p(immediate_adaptive(false));
   ObservabilityReadings r;
   r.o_g_threshold = 40.0;
   r.o_g = 5.0;

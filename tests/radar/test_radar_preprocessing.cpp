@@ -16,26 +16,36 @@
 namespace fire_livwo {
 namespace {
 
-/// A TI mmWave cloud: float32 x y z at 0, 4, 8, intensity at 16, velocity at 20; point_step 32.
-PointCloudMessage ti_cloud(const std::vector<std::array<float, 5>>& pts) {
+/// A one-row cloud stamped `t`: `point_step` bytes a point, zero but for each point's float32
+/// values written at `offsets` (little endian, the host's order here).
+template <std::size_t N>
+PointCloudMessage float_cloud(double t, std::vector<PointFieldInfo> fields,
+                              std::uint32_t point_step, const std::array<std::uint32_t, N>& offsets,
+                              const std::vector<std::array<float, N>>& pts) {
   PointCloudMessage c;
-  c.t = 5.0;
+  c.t = t;
   c.width = static_cast<std::uint32_t>(pts.size());
-  c.point_step = 32;
+  c.point_step = point_step;
   c.row_step = c.width * c.point_step;
-  c.fields = {{"x", 0, 7, 1},
-              {"y", 4, 7, 1},
-              {"z", 8, 7, 1},
-              {"intensity", 16, 7, 1},
-              {"velocity", 20, 7, 1}};
+  c.fields = std::move(fields);
   c.data.assign(c.row_step, 0);
-  const std::uint32_t offsets[5] = {0, 4, 8, 16, 20};
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (int k = 0; k < 5; ++k) {
-      std::memcpy(c.data.data() + i * 32 + offsets[k], &pts[i][static_cast<std::size_t>(k)], 4);
+    for (std::size_t k = 0; k < N; ++k) {
+      std::memcpy(c.data.data() + i * point_step + offsets[k], &pts[i][k], 4);
     }
   }
   return c;
+}
+
+/// A TI mmWave cloud: float32 x y z at 0, 4, 8, intensity at 16, velocity at 20; point_step 32.
+PointCloudMessage ti_cloud(const std::vector<std::array<float, 5>>& pts) {
+  return float_cloud<5>(5.0,
+                        {{"x", 0, 7, 1},
+                         {"y", 4, 7, 1},
+                         {"z", 8, 7, 1},
+                         {"intensity", 16, 7, 1},
+                         {"velocity", 20, 7, 1}},
+                        32, {0, 4, 8, 16, 20}, pts);
 }
 
 RadarFieldMapping ti_mapping() {
@@ -84,22 +94,18 @@ TEST(RadarPreprocessing, TiLayoutIsDecodedByFieldNameAndSign) {
 /// (packed), no x y z. Each point: {azimuth, elevation, range, velocity} in the given angle unit,
 /// rcs 7.
 PointCloudMessage ars548_cloud(const std::vector<std::array<float, 4>>& pts) {
-  PointCloudMessage c;
-  c.t = 2.0;
-  c.width = static_cast<std::uint32_t>(pts.size());
-  c.point_step = 33;
-  c.row_step = c.width * c.point_step;
-  c.fields = {{"azimuth", 0, 7, 1},       {"azimuthSTD", 4, 7, 1},   {"elevation", 8, 7, 1},
-              {"elevationSTD", 12, 7, 1}, {"range", 16, 7, 1},       {"rangeSTD", 20, 7, 1},
-              {"velocity", 24, 7, 1},     {"velocitySTD", 28, 7, 1}, {"rcs", 32, 1, 1}};
-  c.data.assign(c.row_step, 0);
-  const std::uint32_t offsets[4] = {0, 8, 16, 24};
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (int k = 0; k < 4; ++k) {
-      std::memcpy(c.data.data() + i * 33 + offsets[k], &pts[i][static_cast<std::size_t>(k)], 4);
-    }
-    c.data[i * 33 + 32] = 7;
-  }
+  PointCloudMessage c = float_cloud<4>(2.0,
+                                       {{"azimuth", 0, 7, 1},
+                                        {"azimuthSTD", 4, 7, 1},
+                                        {"elevation", 8, 7, 1},
+                                        {"elevationSTD", 12, 7, 1},
+                                        {"range", 16, 7, 1},
+                                        {"rangeSTD", 20, 7, 1},
+                                        {"velocity", 24, 7, 1},
+                                        {"velocitySTD", 28, 7, 1},
+                                        {"rcs", 32, 1, 1}},
+                                       33, {0, 8, 16, 24}, pts);
+  for (std::size_t i = 0; i < pts.size(); ++i) c.data[i * 33 + 32] = 7;  // int8 rcs
   return c;
 }
 
