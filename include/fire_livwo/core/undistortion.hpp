@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 
 namespace fire_livwo {
 
@@ -26,6 +27,8 @@ class Undistorter {
   /// Moves a point ˢp taken at time t into the sensor frame at t_end. Times may come in any
   /// order; sorted times reuse the last segment (amortised O(1) instead of a binary search).
   Vec3d operator()(const Vec3d& p_S, double t) {
+    // The points of one firing share a stamp: their pose is evaluated once (Exp per stamp).
+    if (t == t_last_) return T_Send_G_ * (T_G_I_last_ * (T_I_S_ * p_S));
     const auto& knots = track_.knots();
     const bool in_cached = cached_ < knots.size() && knots[cached_].t <= t &&
                            (cached_ + 1 == knots.size() || t < knots[cached_ + 1].t);
@@ -37,8 +40,9 @@ class Undistorter {
         cached_ = track_.segment(t);
       }
     }
-    const Pose T_G_I = track_.pose_in_segment(cached_, t);
-    return T_Send_G_ * (T_G_I * (T_I_S_ * p_S));
+    T_G_I_last_ = track_.pose_in_segment(cached_, t);
+    t_last_ = t;
+    return T_Send_G_ * (T_G_I_last_ * (T_I_S_ * p_S));
   }
 
  private:
@@ -46,6 +50,8 @@ class Undistorter {
   Pose T_I_S_;
   Pose T_Send_G_;
   std::size_t cached_ = 0;
+  double t_last_ = std::numeric_limits<double>::quiet_NaN();  // stamp of T_G_I_last_ (NaN: none)
+  Pose T_G_I_last_;                                           // T_G_I(t_last_)
 };
 
 }  // namespace fire_livwo

@@ -59,6 +59,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <unordered_set>
 #include <vector>
 
 namespace fire_livwo {
@@ -408,10 +409,16 @@ class CameraChannel {
     scan_Ie_.clear();
     scan_source_.clear();
     const Pose T_e_inv = T_e.inverse();
+    // Points of one firing (or one radar scan) share their stamp: one pose per stamp.
+    double t_last = std::numeric_limits<double>::quiet_NaN();
+    Pose T_last;
     const auto add = [&](const Vec3d& p_S, const Pose& T_I_S, double t, PointSource src) {
       if (!p_S.allFinite() || p_S.norm() < 0.3) return;
-      const Pose T = track.empty() ? Pose{} : T_e_inv * track.pose_at(t);
-      scan_Ie_.push_back(T * (T_I_S * p_S));
+      if (!(t == t_last)) {
+        T_last = track.empty() ? Pose{} : T_e_inv * track.pose_at(t);
+        t_last = t;
+      }
+      scan_Ie_.push_back(T_last * (T_I_S * p_S));
       scan_source_.push_back(src);
     };
     const std::size_t stride = static_cast<std::size_t>(config_.map.scan_stride);
@@ -431,7 +438,7 @@ class CameraChannel {
   void render_depth(const Eigen::Isometry3d& T_C_Ie) {
     points_C_.clear();
     for (const Vec3d& p : scan_Ie_) points_C_.push_back(T_C_Ie * p);
-    depth_ = render_sparse_depth(points_C_, camera_);
+    render_sparse_depth(points_C_, camera_, depth_);
   }
 
   // Selection at x̂, then per selected point and level the warped reference patch and factor.
@@ -439,12 +446,19 @@ class CameraChannel {
     const Eigen::Isometry3d T_G_Ie = body_pose(x);
     keys_.clear();
     const double vs = map_->config().voxel_size_m;
-    for (const Vec3d& p : scan_Ie_) keys_.push_back(voxel_key_of(T_G_Ie * p, vs));
-    for (const VisualPointRef& r : last_refs_) keys_.push_back(r.key);
+    // The scan's ~10⁴ points fall in a few hundred voxels: a hash set keeps one key each, so
+    // only those are sorted (sorting all keys took 6 % of a `full` frame).
+    key_set_.clear();
+    for (const Vec3d& p : scan_Ie_) {
+      const VoxelKey k = voxel_key_of(T_G_Ie * p, vs);
+      if (key_set_.insert(k).second) keys_.push_back(k);
+    }
+    for (const VisualPointRef& r : last_refs_) {
+      if (key_set_.insert(r.key).second) keys_.push_back(r.key);
+    }
     std::sort(keys_.begin(), keys_.end(), [](const VoxelKey& a, const VoxelKey& b) {
       return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
     });
-    keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
     render_depth(T_G_C.inverse() * T_G_Ie);
     selected_ = vmap_.select(*map_, keys_, T_G_C, config_.levels, &depth_, config_.screen);
     if (static_cast<int>(selected_.size()) > config_.max_patches) {
@@ -650,6 +664,7 @@ class CameraChannel {
   std::vector<PointSource> scan_source_;
   std::vector<VisualCandidate> candidates_;
   std::vector<VoxelKey> keys_;
+  std::unordered_set<VoxelKey, VoxelKeyHash> key_set_;
   GreyImage depth_;
   std::vector<VisibleVisualPoint> selected_;
   std::vector<VisualPointRef> last_refs_;

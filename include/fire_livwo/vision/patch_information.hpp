@@ -41,8 +41,10 @@ void add_patch_information(const Eigen::MatrixBase<MatJ>& J, const Eigen::Matrix
                            const PatchNuisanceJacobian& N, const PatchNuisanceSigmas& sigma,
                            double ns, Eigen::MatrixBase<MatH>& H, Eigen::MatrixBase<VecG>& g,
                            double& cost) {
-  H.noalias() += (J.transpose() * J) / ns;
-  g.noalias() += (J.transpose() * r) / ns;
+  // Coefficient-based products (lazyProduct): at 64 × 7 Eigen's GEMM path spends more on
+  // packing than on the arithmetic (a quarter of the visual update's time, measured).
+  H.noalias() += J.transpose().lazyProduct(J) / ns;
+  g.noalias() += J.transpose().lazyProduct(r) / ns;
   cost += r.squaredNorm() / ns;
   Eigen::Matrix<double, kPatchArea, Eigen::Dynamic, 0, kPatchArea, 4> Na(kPatchArea, 0);
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> inv_var(0);
@@ -55,13 +57,13 @@ void add_patch_information(const Eigen::MatrixBase<MatJ>& J, const Eigen::Matrix
     inv_var(inv_var.size() - 1) = 1.0 / (s * s);
   }
   if (Na.cols() == 0) return;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> S = Na.transpose() * Na;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> S = Na.transpose().lazyProduct(Na);
   S.diagonal() += ns * inv_var;
   const Eigen::LDLT<decltype(S)> ldlt(S);
   const Eigen::Matrix<double, MatJ::ColsAtCompileTime, Eigen::Dynamic, 0, MatJ::ColsAtCompileTime,
                       4>
-      JN = J.transpose() * Na;
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> Nr = Na.transpose() * r;
+      JN = J.transpose().lazyProduct(Na);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> Nr = Na.transpose().lazyProduct(r);
   H.noalias() -= (JN * ldlt.solve(JN.transpose())) / ns;
   g.noalias() -= (JN * ldlt.solve(Nr)) / ns;
   cost -= Nr.dot(ldlt.solve(Nr)) / ns;

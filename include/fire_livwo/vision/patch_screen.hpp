@@ -97,9 +97,14 @@ inline PatchRejection screen_patch_intensities(const PatchVector& patch,
 
 /// Sparse depth image of points in C: each pixel holds the nearest depth z_C projecting into it
 /// [m], 0 where none does (FAST-LIVO2's depth map of the current scan).
-inline GreyImage render_sparse_depth(const std::vector<Vec3d>& points_C,
-                                     const PinholeCamera& camera) {
-  GreyImage depth(camera.width(), camera.height(), 0.0f);
+inline void render_sparse_depth(const std::vector<Vec3d>& points_C, const PinholeCamera& camera,
+                                GreyImage& depth) {
+  // Refilled in place: a fresh image a frame costs page faults on every call.
+  depth.width = camera.width();
+  depth.height = camera.height();
+  depth.pixels.assign(static_cast<std::size_t>(std::max(depth.width, 0)) *
+                          static_cast<std::size_t>(std::max(depth.height, 0)),
+                      0.0f);
   for (const Vec3d& p : points_C) {
     if (!PinholeCamera::is_in_front(p)) continue;
     const Vec2d uv = camera.project(p, nullptr);
@@ -109,6 +114,13 @@ inline GreyImage render_sparse_depth(const std::vector<Vec3d>& points_C,
     float& d = depth.at(row, col);
     if (d == 0.0f || p.z() < d) d = static_cast<float>(p.z());
   }
+}
+
+/// The sparse depth image of `points_C` (see the overload that refills an image).
+inline GreyImage render_sparse_depth(const std::vector<Vec3d>& points_C,
+                                     const PinholeCamera& camera) {
+  GreyImage depth;
+  render_sparse_depth(points_C, camera, depth);
   return depth;
 }
 
