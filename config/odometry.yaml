@@ -447,6 +447,19 @@ odometry:
       max_depth_m: 20.0
       # Every k-th scan point is a candidate and an occluder.
       scan_stride: 1
+    # The coloured point-cloud map (DIR/map_coloured.pcd in run).
+    colour_map:
+      # Build the coloured map from the scans and images.
+      enabled: true
+      # [m] Cell edge: one coloured point per cell.
+      cell_m: 0.1
+      # [m] Points farther than this from the camera get no colour.
+      max_depth_m: 15.0
+      # Colour from every k-th image the camera channel accepts.
+      image_stride: 5
+      # [cells] Cells at most (≈ 100 bytes each); samples for new cells beyond are dropped and
+      #   counted.
+      max_cells: 2000000
     # Dark-channel visual degeneracy detector: O_V, D_V (§V-C-1).
     detector:
       # [px] Side of the dark-channel patch Ω (odd).

@@ -19,6 +19,10 @@
 
 #include "command_registry.hpp"
 
+namespace fire_livwo {
+class ColourMap;
+}
+
 namespace fire_livwo::app {
 namespace {
 
@@ -84,6 +88,14 @@ void print_camera(const CameraChannel<State>& cam, const std::string& mode) {
   if (!s.first_bad_reason.empty()) {
     std::printf("camera input    first refused image: %s\n", s.first_bad_reason.c_str());
   }
+  const ColourMap& cm = cam.colour_map();
+  if (cm.config().enabled) {
+    const ColourMapStats& c = cm.stats();
+    std::printf(
+        "coloured map    %zu points from %zu images (%zu colour samples; %zu points out of view, "
+        "%zu occluded, %zu beyond max_cells) in map_coloured.pcd\n",
+        cm.size(), c.images, c.coloured, c.not_in_view, c.occluded, c.cells_refused);
+  }
 }
 #endif
 
@@ -95,6 +107,8 @@ class Pipeline {
   virtual bool initialised() const = 0;
   virtual const VoxelMap& map() const = 0;
   virtual void print_channels(const std::string& mode, const RunSource& source) const = 0;
+  /// The coloured map of the modes with a camera (nullptr for the others or when disabled).
+  virtual const ColourMap* colour_map() const = 0;
 };
 
 template <class Odo>
@@ -126,6 +140,15 @@ class PipelineOf : public Pipeline {
     } else {
       (void)mode, (void)source;
     }
+  }
+  const ColourMap* colour_map() const override {
+#ifdef FIRE_LIVWO_HAVE_LIV
+    if constexpr (std::is_same_v<Odo, LivOdometry> || std::is_same_v<Odo, FullOdometry>) {
+      const ColourMap& m = odometry_.camera().colour_map();
+      return m.config().enabled ? &m : nullptr;
+    }
+#endif
+    return nullptr;
   }
   Odo& odometry() { return odometry_; }
 
@@ -250,6 +273,11 @@ void ModeRun::write_outputs(const fs::path& dir) const {
   write_tum((dir / "trajectory.tum").string(), r.recorder.estimate());
   if (r.source.simulated()) write_tum((dir / "ground_truth.tum").string(), r.source.truth.poses);
   save_map_pcd((dir / "map.pcd").string(), r.pipeline->map());
+#ifdef FIRE_LIVWO_HAVE_LIV
+  if (const ColourMap* coloured = r.pipeline->colour_map()) {
+    write_coloured_pcd((dir / "map_coloured.pcd").string(), coloured->points());
+  }
+#endif
   r.recorder.write_frames_csv((dir / "frames.csv").string());
   const VoxelMapStats ms = r.pipeline->map().stats();
   r.recorder.write_summary_json((dir / "summary.json").string(), r.mode, r.source.description,

@@ -592,6 +592,19 @@ void visit_camera(V& v, CameraChannelConfig& c) {
       v.integer("scan_stride", m.scan_stride, int_at_least(1),
                 {"", "Every k-th scan point is a candidate and an occluder."});
     });
+    v.section("colour_map", "The coloured point-cloud map (DIR/map_coloured.pcd in run).", [&] {
+      ColourMapConfig& m = c.colour_map;
+      v.flag("enabled", m.enabled, {"", "Build the coloured map from the scans and images."});
+      v.number("cell_m", m.cell_m, above(0.0), {"m", "Cell edge: one coloured point per cell."});
+      v.number("max_depth_m", m.max_depth_m, above(0.0),
+               {"m", "Points farther than this from the camera get no colour."});
+      v.integer("image_stride", m.image_stride, int_at_least(1),
+                {"", "Colour from every k-th image the camera channel accepts."});
+      v.integer("max_cells", m.max_cells, int_at_least(1),
+                {"cells",
+                 "Cells at most (≈ 100 bytes each); samples for new cells beyond are "
+                 "dropped and counted."});
+    });
     v.section("detector", "Dark-channel visual degeneracy detector: O_V, D_V (§V-C-1).", [&] {
       VisualDegeneracyConfig& d = c.detector;
       v.integer("patch_size", d.patch_size, int_at_least(1),

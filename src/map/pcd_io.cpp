@@ -9,6 +9,7 @@
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,49 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(fire_livwo::detail::PcdMapPoint,
 
 namespace fire_livwo {
 
+namespace {
+
+/// Checks the header, then parses the file into `blob`; false for a file of 0 points.
+bool read_pcd_blob(const std::string& path, pcl::PCLPointCloud2& blob) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path +
+                             "': no such regular file");
+  }
+  const detail::PcdHeaderCheck header = detail::check_pcd_header(path);
+  if (!header.ok) {
+    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path + "': " + header.problem);
+  }
+  if (header.points == 0) return false;
+  int rc = -1;
+  try {
+    pcl::PCDReader reader;
+    rc = reader.read(path, blob);
+  } catch (const pcl::PCLException& e) {
+    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path +
+                             "': " + e.detailedMessage());
+  }
+  if (rc != 0) throw std::runtime_error("fire_livwo: cannot read PCD file '" + path + "'");
+  return true;
+}
+
+/// Writes `cloud` as a binary PCD (an ASCII header when it is empty: PCL refuses to write an
+/// empty binary cloud, and 0 points in ASCII is valid).
+template <class Cloud>
+void write_pcd(const std::string& path, const Cloud& cloud) {
+  int rc = -1;
+  try {
+    rc = cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud)
+                       : pcl::io::savePCDFileBinary(path, cloud);
+  } catch (const pcl::PCLException& e) {
+    throw std::runtime_error("fire_livwo: cannot write PCD file '" + path +
+                             "': " + e.detailedMessage());
+  }
+  if (rc != 0) throw std::runtime_error("fire_livwo: cannot write PCD file '" + path + "'");
+}
+
+}  // namespace
+
 void write_points_pcd(const std::string& path, const std::vector<ExportedPoint>& points) {
   pcl::PointCloud<detail::PcdMapPoint> cloud;
   cloud.resize(points.size());
@@ -138,19 +182,7 @@ void write_points_pcd(const std::string& path, const std::vector<ExportedPoint>&
   cloud.width = static_cast<std::uint32_t>(points.size());
   cloud.height = 1;
   cloud.is_dense = false;
-  int rc = -1;
-  try {
-    if (!points.empty()) {
-      rc = pcl::io::savePCDFileBinary(path, cloud);
-    } else {
-      // PCL refuses to write an empty binary cloud; an ASCII header with 0 points is valid.
-      rc = pcl::io::savePCDFileASCII(path, cloud);
-    }
-  } catch (const pcl::PCLException& e) {
-    throw std::runtime_error("fire_livwo: cannot write PCD file '" + path +
-                             "': " + e.detailedMessage());
-  }
-  if (rc != 0) throw std::runtime_error("fire_livwo: cannot write PCD file '" + path + "'");
+  write_pcd(path, cloud);
 }
 
 void save_map_pcd(const std::string& path, const VoxelMap& map) {
@@ -158,26 +190,8 @@ void save_map_pcd(const std::string& path, const VoxelMap& map) {
 }
 
 std::vector<ExportedPoint> read_points_pcd(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path +
-                             "': no such regular file");
-  }
-  const detail::PcdHeaderCheck header = detail::check_pcd_header(path);
-  if (!header.ok) {
-    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path + "': " + header.problem);
-  }
-  if (header.points == 0) return {};
   pcl::PCLPointCloud2 blob;
-  int rc = -1;
-  try {
-    pcl::PCDReader reader;
-    rc = reader.read(path, blob);
-  } catch (const pcl::PCLException& e) {
-    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path +
-                             "': " + e.detailedMessage());
-  }
-  if (rc != 0) throw std::runtime_error("fire_livwo: cannot read PCD file '" + path + "'");
+  if (!read_pcd_blob(path, blob)) return {};
   bool has_xyz[3] = {false, false, false};
   const pcl::PCLPointField* source_field = nullptr;
   for (const auto& f : blob.fields) {
@@ -208,6 +222,46 @@ std::vector<ExportedPoint> read_points_pcd(const std::string& path) {
         }
       }
     }
+  }
+  return out;
+}
+
+void write_coloured_pcd(const std::string& path, const std::vector<ColouredPoint>& points) {
+  pcl::PointCloud<pcl::PointXYZRGB> cloud;
+  cloud.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    pcl::PointXYZRGB& q = cloud[i];
+    q.x = points[i].p_G.x();
+    q.y = points[i].p_G.y();
+    q.z = points[i].p_G.z();
+    q.r = points[i].r;
+    q.g = points[i].g;
+    q.b = points[i].b;
+  }
+  cloud.width = static_cast<std::uint32_t>(points.size());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  write_pcd(path, cloud);
+}
+
+std::vector<ColouredPoint> read_coloured_pcd(const std::string& path) {
+  pcl::PCLPointCloud2 blob;
+  if (!read_pcd_blob(path, blob)) return {};
+  const bool has_rgb = std::any_of(blob.fields.begin(), blob.fields.end(), [](const auto& f) {
+    return f.name == "rgb" || f.name == "rgba";
+  });
+  if (!has_rgb) {
+    throw std::runtime_error("fire_livwo: cannot read PCD file '" + path +
+                             "': it has no rgb field");
+  }
+  pcl::PointCloud<pcl::PointXYZRGB> cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
+  std::vector<ColouredPoint> out(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    out[i].p_G = cloud[i].getVector3fMap();
+    out[i].r = cloud[i].r;
+    out[i].g = cloud[i].g;
+    out[i].b = cloud[i].b;
   }
   return out;
 }

@@ -8,6 +8,7 @@ endif()
 
 fire_livwo_add_module(vision
   SOURCES
+    colour_map.cpp
     image_pyramid.cpp
     opencv_calibration.cpp
   DEPENDS fire_livwo::core fire_livwo::sensors fire_livwo::factors

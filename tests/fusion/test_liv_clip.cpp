@@ -137,6 +137,22 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   EXPECT_LE(b.o_v_max, 1.0);
   EXPECT_EQ(liv.camera().stats().bad_images, 0u);
   EXPECT_GT(liv.camera().map_stats().points_created, 100u);
+  // The coloured map: every 5th accepted image colours the scan at the posterior. The simulated
+  // camera is mono, so every cell is grey; the lamp-lit coal and rock give a spread of levels.
+  const ColourMap& cm = liv.camera().colour_map();
+  EXPECT_GT(cm.stats().images, b.frames / 10);
+  EXPECT_GT(cm.size(), 2000u);
+  double sum = 0.0, sum_sq = 0.0;
+  std::size_t grey = 0;
+  for (const ColouredPoint& p : cm.points()) {
+    ASSERT_TRUE(p.p_G.allFinite());
+    grey += p.r == p.g && p.g == p.b;
+    sum += p.r;
+    sum_sq += static_cast<double>(p.r) * p.r;
+  }
+  const double n = static_cast<double>(cm.size());
+  EXPECT_EQ(grey, cm.size());
+  EXPECT_GT(std::sqrt(sum_sq / n - (sum / n) * (sum / n)), 5.0);
 }
 
 }  // namespace

@@ -189,7 +189,7 @@ TEST(OdometryConfigFile, EveryMemberHasAKey) {
   if (sizeof(void*) != 8) GTEST_SKIP() << "sizes recorded for 64-bit targets";
   EXPECT_EQ(sizeof(OdometryConfig), 1000u)
       << "OdometryConfig changed: does every member have a key in visit_config()?";
-  EXPECT_EQ(sizeof(CameraChannelConfig), 296u)
+  EXPECT_EQ(sizeof(CameraChannelConfig), 328u)
       << "CameraChannelConfig changed: does every member have a key in visit_config()?";
 }
 

@@ -57,6 +57,38 @@ TEST(PcdIo, EmptyMapWritesAReadableFile) {
   std::filesystem::remove(path);
 }
 
+TEST(PcdIo, ColouredPointsRoundTripAsXyzRgb) {
+  std::vector<ColouredPoint> pts(300);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    pts[i].p_G = Eigen::Vector3f(0.1f * static_cast<float>(i), -2.0f, 1.5f);
+    pts[i].r = static_cast<std::uint8_t>(i % 256);
+    pts[i].g = static_cast<std::uint8_t>((3 * i) % 256);
+    pts[i].b = 200;
+  }
+  const std::string path = temp_path("coloured.pcd");
+  write_coloured_pcd(path, pts);
+  const std::vector<ColouredPoint> back = read_coloured_pcd(path);
+  ASSERT_EQ(back.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_EQ(back[i].p_G, pts[i].p_G);
+    EXPECT_EQ(back[i].r, pts[i].r);
+    EXPECT_EQ(back[i].g, pts[i].g);
+    EXPECT_EQ(back[i].b, pts[i].b);
+  }
+  write_coloured_pcd(path, {});
+  EXPECT_TRUE(read_coloured_pcd(path).empty());
+  // A cloud without colour is refused with the path and the missing field.
+  write_points_pcd(path, std::vector<ExportedPoint>(3));
+  try {
+    read_coloured_pcd(path);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rgb"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(PcdIo, UnreadableFilesAreReportedWithTheirPath) {
   const std::string missing = "/nonexistent/dir/fire_livwo_no_such_file.pcd";
   try {

@@ -14,3 +14,4 @@ else()
 endif()
 fire_livwo_add_test(test_photometric_factor SOURCES test_photometric_factor.cpp
                     LIBS fire_livwo::vision fire_livwo::testing)
+fire_livwo_add_test(test_colour_map SOURCES test_colour_map.cpp LIBS fire_livwo::vision)

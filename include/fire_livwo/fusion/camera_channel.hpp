@@ -42,6 +42,7 @@
 #include <fire_livwo/fusion/stage_timer.hpp>
 #include <fire_livwo/map/voxel_key.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
+#include <fire_livwo/vision/colour_map.hpp>
 #include <fire_livwo/vision/image_pyramid.hpp>
 #include <fire_livwo/vision/patch_information.hpp>
 #include <fire_livwo/vision/patch_warp.hpp>
@@ -153,6 +154,7 @@ class CameraChannel {
     final_used_ = 0;
     reason_.clear();
     map_ = ctx.map;
+    image_ = nullptr;
     const Image* img = pick(*ctx.frame);
     if (img == nullptr) return refuse(report, "no image in the frame", false);
     ++stats_.images;
@@ -178,6 +180,7 @@ class CameraChannel {
     const Pose T_img = ctx.track->empty() ? Pose{} : ctx.track->pose_at(t_image_);
     T_Ie_C_ = to_iso(T_e.inverse() * T_img * rig_.T_I_C);
     body_points(*ctx.frame, *ctx.track, T_e);
+    image_ = img;  // the frame outlives this process() call's insert()
     have_image_ = true;
     report.has_data = true;
     return true;
@@ -337,8 +340,12 @@ class CameraChannel {
     render_depth(T_C_G * T_G_Ie);
     vmap_.add_points(map, candidates_, occupied, pyramid_, config_.levels, T_G_C, tau, frame_id_,
                      &depth_, config_.screen);
+    colour(T_G_C);
     return 0;
   }
+
+  /// The coloured point-cloud map so far (empty when camera.colour_map.enabled is false).
+  const ColourMap& colour_map() const { return colour_map_; }
 
  private:
   static const CameraChannelConfig& validated(const CameraChannelConfig& c) {
@@ -433,6 +440,18 @@ class CameraChannel {
         }
       }
     }
+  }
+
+  // Every image_stride-th accepted image colours the LiDAR points of the scan at the posterior
+  // (candidates_), with the occlusion test against the depth image just rendered from them.
+  void colour(const Eigen::Isometry3d& T_G_C) {
+    const ColourMapConfig& c = config_.colour_map;
+    if (!c.enabled || image_ == nullptr || colour_images_++ % c.image_stride != 0) return;
+    colour_points_.clear();
+    for (const VisualCandidate& v : candidates_) {
+      if (v.source == PointSource::kLidar) colour_points_.push_back(v.p_G);
+    }
+    colour_map_.add(colour_points_, *image_, camera_, T_G_C, &depth_, config_.screen);
   }
 
   void render_depth(const Eigen::Isometry3d& T_C_Ie) {
@@ -664,6 +683,10 @@ class CameraChannel {
   std::vector<PointSource> scan_source_;
   std::vector<VisualCandidate> candidates_;
   std::vector<VoxelKey> keys_;
+  const Image* image_ = nullptr;  // this frame's image (set in prepare, read in insert)
+  ColourMap colour_map_{config_.colour_map};
+  std::vector<Vec3d> colour_points_;
+  std::size_t colour_images_ = 0;
   std::unordered_set<VoxelKey, VoxelKeyHash> key_set_;
   GreyImage depth_;
   std::vector<VisibleVisualPoint> selected_;

@@ -5,6 +5,7 @@
 
 #include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/detect/visual_degeneracy.hpp>
+#include <fire_livwo/vision/colour_map.hpp>
 #include <fire_livwo/vision/patch_screen.hpp>
 #include <fire_livwo/vision/visual_map.hpp>
 
@@ -68,6 +69,9 @@ struct CameraChannelConfig {
   PatchScreenOptions screen;
   /// The visual map.
   VisualMapConfig map;
+  /// The coloured point-cloud map built from the scans at the posterior and the images
+  /// (vision/colour_map.hpp); `run` writes it as DIR/map_coloured.pcd.
+  ColourMapConfig colour_map;
   /// The dark-channel detector run on every image (O_V, D_V; paper §V-C-1), with a local
   /// airlight over a quarter of the image: the robot carries its lamps, and against one global
   /// airlight the lamp-lit veil of `smoke` (β = 1/m) read O_V ≥ 0.43 (never D_V); locally it
@@ -112,6 +116,7 @@ struct CameraChannelConfig {
     detail::require(pos(screen.max_mean_sq_residual), kOwner, "screen.max_mean_sq_residual",
                     screen.max_mean_sq_residual, "must be finite and > 0");
     map.validate();
+    colour_map.validate();
     detector.validate();
   }
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <fire_livwo/map/coloured_point.hpp>
 #include <fire_livwo/map/map_point.hpp>
 
 namespace fire_livwo {
@@ -25,5 +26,14 @@ void save_map_pcd(const std::string& path, const VoxelMap& map);
 /// written by write_points_pcd) sets the source, 1 = radar; without it every point is LiDAR.
 /// Throws std::runtime_error naming `path` if the file is missing or cannot be parsed.
 std::vector<ExportedPoint> read_points_pcd(const std::string& path);
+
+/// Writes a coloured cloud (vision/colour_map.hpp) as a binary PCD with PCL's PointXYZRGB fields
+/// x y z rgb (the packed float of CloudCompare, PCL and RViz). Throws std::runtime_error naming
+/// `path` if the file cannot be written.
+void write_coloured_pcd(const std::string& path, const std::vector<ColouredPoint>& points);
+
+/// Reads x y z rgb from a PCD file (as written by write_coloured_pcd; `samples` is 0). Throws
+/// std::runtime_error naming `path` if the file is missing, cannot be parsed or has no rgb field.
+std::vector<ColouredPoint> read_coloured_pcd(const std::string& path);
 
 }  // namespace fire_livwo

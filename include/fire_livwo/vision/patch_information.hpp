@@ -41,8 +41,8 @@ void add_patch_information(const Eigen::MatrixBase<MatJ>& J, const Eigen::Matrix
                            const PatchNuisanceJacobian& N, const PatchNuisanceSigmas& sigma,
                            double ns, Eigen::MatrixBase<MatH>& H, Eigen::MatrixBase<VecG>& g,
                            double& cost) {
-  // Coefficient-based products (lazyProduct): at 64 × 7 Eigen's GEMM path spends more on
-  // packing than on the arithmetic (a quarter of the visual update's time, measured).
+  // Coefficient-based products (lazyProduct): at 64 × 7 Eigen's GEMM path packs its operands
+  // into buffers first, which at these small fixed sizes costs about what the arithmetic does.
   H.noalias() += J.transpose().lazyProduct(J) / ns;
   g.noalias() += J.transpose().lazyProduct(r) / ns;
   cost += r.squaredNorm() / ns;
