@@ -11,3 +11,8 @@ if(TARGET fire_livwo::fusion AND TARGET fire_livwo::vision AND TARGET fire_livwo
   fire_livwo_add_benchmark(bench_camera_channel SOURCES bench_camera_channel.cpp
                            LIBS fire_livwo::fusion)
 endif()
+# fusion: the LiDAR point filters per scan with the smoke-echo filter on and off (simulated scans).
+if(TARGET fire_livwo::fusion AND TARGET fire_livwo::sim)
+  fire_livwo_add_benchmark(bench_lidar_preprocessor SOURCES bench_lidar_preprocessor.cpp
+                           LIBS fire_livwo::fusion fire_livwo::sim)
+endif()

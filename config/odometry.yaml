@@ -47,6 +47,26 @@ odometry:
     max_range_m: 100.0
     # Points with a lower intensity are dropped; 0 keeps all.
     min_intensity: 0.0
+    # Smoke / dust echoes dropped by their discontinuity along each laser's track
+    #   (fusion/lidar_echo_filter.hpp; needs ring = laser index, acquisition order).
+    echo_filter:
+      # false keeps every point.
+      enabled: true
+      # [m] Points farther than this are kept untested.
+      max_range_m: 5.0
+      # [points] Strict pass: track neighbours on each side.
+      window: 2
+      # [pairs] Strict pass: straddling neighbour pairs whose segment passes within δ of the point.
+      min_support: 3
+      # [points] Rescue pass: strict-pass survivors on each side of a rejected point.
+      rescue_window: 3
+      # [pairs] Rescue pass: survivor pairs whose line passes within δ of the point.
+      rescue_min_support: 3
+      # [σ] δ in units of the point's noise √(σ_r² + (r·σ_b)²) (noise.*), at least 5 mm.
+      tolerance_sigma: 2.0
+      # [deg] A scan whose median angle between consecutive points of a ring exceeds this is not in
+      #   track order: left unfiltered.
+      max_track_step_deg: 5.0
     # [m] Edge of the downsampling grid cell.
     downsample_voxel_m: 0.2
     # [points] Cap on the points in the update (evenly spread).

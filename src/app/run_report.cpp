@@ -84,6 +84,9 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
     ++n_no_update_;
   }
   n_map_written_ += r.map_written ? 1 : 0;
+  lidar_points_ += r.counts.valid + r.counts.dropped_echo;
+  echoes_ += r.counts.dropped_echo;
+  echo_skipped_ += r.counts.echo_filter_skipped ? 1 : 0;
   switch (r.tracking) {
     case TrackingState::kTracking:
       ++n_tracking_;
@@ -154,6 +157,7 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
   row.converged = r.update.converged ? 1 : 0;
   row.map_written = r.map_written ? 1 : 0;
   row.valid = r.counts.valid;
+  row.echoes = r.counts.dropped_echo;
   row.downsampled = r.counts.downsampled;
   row.offered = lidar.offered;
   row.matched_first = lidar.matched_first;
@@ -273,7 +277,7 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
          "att_sigma_x_mrad,att_sigma_y_mrad,att_sigma_z_mrad,o_g,s_p,s_r,d_g,dropped_dirs,"
          "weak_rx,weak_ry,weak_rz,"
          "weak_px,weak_py,weak_pz,lambda_1,lambda_2,lambda_3,lambda_4,lambda_5,lambda_6,range_m,"
-         "info_weak,valid,downsampled,offered,matched_first,matched,noise_scale,"
+         "info_weak,valid,echoes,downsampled,offered,matched_first,matched,noise_scale,"
          "iterations,converged,map_written,wheel_used,wheel_chi2,wheel_scale,wheel_scale_sigma,"
          "lever_x_m,lever_y_m,lever_z_m,lever_sigma_x_m,lever_sigma_y_m,lever_sigma_z_m,"
          "speed_mps,vel_err_mps,vel_sigma_max_mps,doppler_used,doppler_nis,radar_matched,"
@@ -285,7 +289,8 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         line, sizeof(line),
         "%.6f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4g,%.3f,%.3f,%.3f,%.3f,"
         "%.3f,%.3f,%.4g,%.4g,%.4g,%d,%d,"
-        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%d,%d,%d,%."
+        "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.3f,%.4g,%zu,%zu,%zu,%d,%d,%"
+        "d,%."
         "3f,%d,%d,%d,%d,%.4g,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4g,%d,"
         "%.4f,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
         r.t, r.s, r.status, r.reason, r.tracking, r.mode, r.err.x(), r.err.y(), r.err.z(),
@@ -294,7 +299,7 @@ void RunRecorder::write_frames_csv(const std::string& path) const {
         1e3 * r.att_sigma.y(), 1e3 * r.att_sigma.z(), r.o_g, r.s_p, r.s_r, r.d_g, r.dropped,
         r.weak(0), r.weak(1), r.weak(2), r.weak(3), r.weak(4), r.weak(5), r.lambda(0), r.lambda(1),
         r.lambda(2), r.lambda(3), r.lambda(4), r.lambda(5), r.range_m, r.info_weak, r.valid,
-        r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
+        r.echoes, r.downsampled, r.offered, r.matched_first, r.matched, r.noise_scale, r.iterations,
         r.converged, r.map_written, r.wheel_used, r.wheel_chi2, r.wheel_scale, r.wheel_scale_sigma,
         r.lever_arm.x(), r.lever_arm.y(), r.lever_arm.z(), r.lever_arm_sigma.x(),
         r.lever_arm_sigma.y(), r.lever_arm_sigma.z(), r.speed, r.vel_err, r.vel_sigma_max,
@@ -449,6 +454,13 @@ void RunRecorder::print(const std::string& mode, const std::string& source, cons
               n_ok_, n_no_update_, n_init_);
   std::printf("health          %zu tracking, %zu degraded, %zu lost (lost %d times)\n", n_tracking_,
               n_degraded_, n_lost_, times_lost_);
+  if (lidar_points_ > 0) {
+    std::printf("LiDAR echoes    %zu dropped (%.2f %% of the filtered points)", echoes_,
+                100.0 * static_cast<double>(echoes_) / static_cast<double>(lidar_points_));
+    if (echo_skipped_ > 0)
+      std::printf("; %zu scans not in track order, left unfiltered", echo_skipped_);
+    std::printf("\n");
+  }
   if (truth_.available()) {
     const char* scope = failed_ ? " (up to the failure)" : "";
     std::printf("distance        %.2f m%s\n", metrics_.distance_m, scope);

@@ -60,7 +60,7 @@ struct FrameRow {
   Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Zero();
   double range_m = 0.0;
   double info_weak = 0.0;  ///< information the filter received along weak_p (1/m²)
-  std::size_t valid = 0, downsampled = 0;
+  std::size_t valid = 0, echoes = 0, downsampled = 0;
   int offered = 0, matched_first = 0, matched = 0;
   double noise_scale = 1.0;
   // Wheel channel (NaN / 0 without one).
@@ -156,6 +156,7 @@ class RunRecorder {
   std::vector<double> frame_ms_, prop_ms_, prep_ms_, upd_ms_, map_ms_, matched_, iters_;
   std::size_t frames_ = 0, n_ok_ = 0, n_no_update_ = 0, n_init_ = 0, imu_rejected_ = 0,
               imu_gaps_ = 0, n_lost_ = 0, n_degraded_ = 0, n_tracking_ = 0, n_map_written_ = 0;
+  std::size_t lidar_points_ = 0, echoes_ = 0, echo_skipped_ = 0;  // the echo filter's tally
   std::vector<std::size_t> by_reason_ = std::vector<std::size_t>(16, 0);
   int consecutive_lost_ = 0, consecutive_solver_ = 0, times_lost_ = 0;
   bool was_lost_ = false;

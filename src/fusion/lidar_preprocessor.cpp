@@ -9,10 +9,14 @@
 namespace fire_livwo {
 
 LidarPreprocessor::LidarPreprocessor(const LidarChannelConfig& config, const Pose& T_I_L)
-    : config_(config), T_I_L_(T_I_L), downsampler_(config.downsample_voxel_m) {}
+    : config_(config),
+      T_I_L_(T_I_L),
+      downsampler_(config.downsample_voxel_m),
+      echo_filter_(config.echo_filter, config.noise) {}
 
 void LidarPreprocessor::filter(const LidarScan& scan, LidarPointCounts& counts) {
   raw_L_.clear();
+  rings_.clear();
   point_times_.clear();
   counts.points_in = scan.points.size();
   const double min_r2 = config_.min_range_m * config_.min_range_m;
@@ -34,7 +38,21 @@ void LidarPreprocessor::filter(const LidarScan& scan, LidarPointCounts& counts) 
       continue;
     }
     raw_L_.push_back(p);
+    rings_.push_back(lp.ring);
     point_times_.push_back(scan.t + static_cast<double>(lp.time_offset));
+  }
+  counts.dropped_echo = echo_filter_.apply(raw_L_, rings_, echo_keep_);
+  counts.echo_filter_skipped = echo_filter_.skipped();
+  if (counts.dropped_echo > 0) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < raw_L_.size(); ++i) {
+      if (echo_keep_[i] == 0) continue;
+      raw_L_[out] = raw_L_[i];
+      point_times_[out] = point_times_[i];
+      ++out;
+    }
+    raw_L_.resize(out);
+    point_times_.resize(out);
   }
   counts.valid = raw_L_.size();
 }

@@ -137,6 +137,37 @@ void visit_config(V& v, OdometryFileConfig& f) {
                {"m", "Points farther than this are dropped (must exceed min_range_m)."});
       v.number("min_intensity", l.min_intensity, at_least(0.0),
                {"", "Points with a lower intensity are dropped; 0 keeps all."});
+      v.section("echo_filter",
+                "Smoke / dust echoes dropped by their discontinuity along each laser's track "
+                "(fusion/lidar_echo_filter.hpp; needs ring = laser index, acquisition order).",
+                [&] {
+                  LidarEchoFilterConfig& e = l.echo_filter;
+                  v.flag("enabled", e.enabled, {"", "false keeps every point."});
+                  v.number("max_range_m", e.max_range_m, at_least(0.0),
+                           {"m", "Points farther than this are kept untested."});
+                  v.integer("window", e.window, int_at_least(1),
+                            {"points", "Strict pass: track neighbours on each side."});
+                  v.integer("min_support", e.min_support, int_at_least(1),
+                            {"pairs",
+                             "Strict pass: straddling neighbour pairs whose segment passes "
+                             "within δ of the point."});
+                  v.integer("rescue_window", e.rescue_window, int_at_least(1),
+                            {"points",
+                             "Rescue pass: strict-pass survivors on each side of a rejected "
+                             "point."});
+                  v.integer("rescue_min_support", e.rescue_min_support, int_at_least(1),
+                            {"pairs",
+                             "Rescue pass: survivor pairs whose line passes within δ of the "
+                             "point."});
+                  v.number("tolerance_sigma", e.tolerance_sigma, above(0.0),
+                           {"σ",
+                            "δ in units of the point's noise √(σ_r² + (r·σ_b)²) (noise.*), at "
+                            "least 5 mm."});
+                  v.number("max_track_step_deg", e.max_track_step_deg, closed(0.0, 180.0),
+                           {"deg",
+                            "A scan whose median angle between consecutive points of a ring "
+                            "exceeds this is not in track order: left unfiltered."});
+                });
       v.number("downsample_voxel_m", l.downsample_voxel_m, above(0.0),
                {"m", "Edge of the downsampling grid cell."});
       v.integer("max_update_points", l.max_update_points, int_at_least(1),

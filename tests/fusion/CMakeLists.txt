@@ -14,6 +14,7 @@ if(TARGET fire_livwo::sim)
                       LIBS fire_livwo::fusion fire_livwo::sim fire_livwo::eval)
 endif()
 fire_livwo_add_test(test_lio_synthetic SOURCES test_lio_synthetic.cpp LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_lidar_echo_filter SOURCES test_lidar_echo_filter.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_frame_assembler SOURCES test_frame_assembler.cpp LIBS fire_livwo::fusion)
 fire_livwo_add_test(test_degeneracy_projection SOURCES test_degeneracy_projection.cpp
                     LIBS fire_livwo::fusion)

@@ -187,7 +187,7 @@ TEST(OdometryConfigFile, EveryMemberHasAKey) {
   // sizes are those of the structs whose every member has a key (x86-64 Linux): when one
   // changes, add the new member's key, then update the size here.
   if (sizeof(void*) != 8) GTEST_SKIP() << "sizes recorded for 64-bit targets";
-  EXPECT_EQ(sizeof(OdometryConfig), 1000u)
+  EXPECT_EQ(sizeof(OdometryConfig), 1048u)
       << "OdometryConfig changed: does every member have a key in visit_config()?";
   EXPECT_EQ(sizeof(CameraChannelConfig), 328u)
       << "CameraChannelConfig changed: does every member have a key in visit_config()?";

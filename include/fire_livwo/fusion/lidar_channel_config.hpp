@@ -5,6 +5,7 @@
 
 #include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/fusion/degeneracy_projection.hpp>
+#include <fire_livwo/fusion/lidar_echo_filter.hpp>
 #include <fire_livwo/map/point_noise.hpp>
 
 #include <cmath>
@@ -39,6 +40,8 @@ struct LidarChannelConfig {
   double max_range_m = 100.0;  ///< points farther than this are dropped (m)
   /// Points with a lower intensity are dropped (counted as low intensity); 0 keeps all.
   double min_intensity = 0.0;
+  /// Smoke / dust echoes dropped by their discontinuity along the laser tracks.
+  LidarEchoFilterConfig echo_filter;
   double downsample_voxel_m = 0.2;  ///< edge of the downsampling grid cell (m), > 0
   int max_update_points = 1800;     ///< cap on points in the update (evenly spread), ≥ 1
   int min_scan_points = 30;         ///< fewer valid points: the scan is too sparse (no update)
@@ -109,6 +112,7 @@ struct LidarChannelConfig {
                     "must be finite and >= 0");
     detail::require(std::isfinite(lost_search_max_m) && lost_search_max_m >= 0.0, kOwner,
                     "lost_search_max_m", lost_search_max_m, "must be finite and >= 0");
+    echo_filter.validate();
     noise.validate();
     robust.validate();
     degeneracy.validate();

@@ -1,17 +1,19 @@
 #pragma once
 /// @file The LiDAR channel's preprocessing at the predicted state (paper §V-A, FAST-LIO2):
-/// point filters (NaN, blind zone, range, intensity), backward propagation of every point into
-/// the LiDAR frame at the scan end with the IMU pose track, voxel-grid downsampling, and the
-/// evenly spread update subset in the IMU frame with its sensor-only covariance (evaluated on
+/// point filters (NaN, blind zone, range, intensity, smoke echoes), backward propagation of every
+/// point into the LiDAR frame at the scan end with the IMU pose track, voxel-grid downsampling, and
+/// the evenly spread update subset in the IMU frame with its sensor-only covariance (evaluated on
 /// the raw measured point, where the range/bearing model holds).
 
 #include <fire_livwo/core/pose_track.hpp>
 #include <fire_livwo/fusion/lidar_channel_config.hpp>
+#include <fire_livwo/fusion/lidar_echo_filter.hpp>
 #include <fire_livwo/map/voxel_downsample.hpp>
 #include <fire_livwo/sensors/lidar_scan.hpp>
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace fire_livwo {
@@ -22,6 +24,8 @@ struct LidarPointCounts {
   std::size_t dropped_non_finite = 0;  ///< NaN/Inf position or time offset
   std::size_t dropped_range = 0;       ///< zero range / blind zone (< min_range_m) or > max_range_m
   std::size_t dropped_intensity = 0;   ///< intensity below min_intensity
+  std::size_t dropped_echo = 0;        ///< smoke / dust echoes (LidarEchoFilter)
+  bool echo_filter_skipped = false;    ///< the echo filter left the scan alone (not in track order)
   std::size_t valid = 0;               ///< points that passed the filters
   std::size_t downsampled = 0;         ///< after the voxel grid
   std::size_t update_points = 0;       ///< offered to the update (after max_update_points)
@@ -38,7 +42,7 @@ class LidarPreprocessor {
   /// @param T_I_L   LiDAR extrinsic
   LidarPreprocessor(const LidarChannelConfig& config, const Pose& T_I_L);
 
-  /// Point filters only (before propagation: cheap, and they decide whether the scan is usable).
+  /// Point filters only (before propagation; they decide whether the scan is usable).
   void filter(const LidarScan& scan, LidarPointCounts& counts);
   /// Backward propagation to t_end with `track`, downsampling and the update subset.
   void undistort_and_sample(const PoseTrack& track, double t_end, LidarPointCounts& counts);
@@ -56,7 +60,10 @@ class LidarPreprocessor {
   LidarChannelConfig config_;
   Pose T_I_L_;
   VoxelDownsampler downsampler_;
+  LidarEchoFilter echo_filter_;
   std::vector<Eigen::Vector3d> raw_L_;         // valid points as measured
+  std::vector<std::uint16_t> rings_;           // their laser index (echo filter)
+  std::vector<std::uint8_t> echo_keep_;        // echo filter verdicts
   std::vector<Eigen::Vector3d> points_L_;      // valid points undistorted (L at scan end)
   std::vector<double> point_times_;            // their absolute times [s]
   std::vector<std::size_t> keep_;              // downsampling survivors
