@@ -18,9 +18,9 @@ LidarEchoFilter::LidarEchoFilter(const LidarEchoFilterConfig& config, const Lida
       range_var_(noise.range_sigma_m * noise.range_sigma_m),
       bearing_var_(std::pow(noise.bearing_sigma_deg * detail::kDegToRad, 2)) {}
 
-int LidarEchoFilter::support(const std::size_t* track, std::size_t a, std::size_t lo,
-                             std::size_t hi, const Eigen::Vector3d& p, double delta,
-                             bool straddle) const {
+bool LidarEchoFilter::supported(const std::size_t* track, std::size_t a, std::size_t lo,
+                                std::size_t hi, const Eigen::Vector3d& p, double delta,
+                                bool straddle, int need) const {
   const std::vector<Eigen::Vector3d>& pts = *points_;
   const double t_min = straddle ? 0.0 : -kExtrapolation;
   const double t_max = straddle ? 1.0 : 1.0 + kExtrapolation;
@@ -37,10 +37,10 @@ int LidarEchoFilter::support(const std::size_t* track, std::size_t a, std::size_
       const double t = d.dot(u) / l2;
       if (t < t_min || t > t_max) continue;
       // Distance to the line |d × u| / |u| < δ, squared to avoid the roots.
-      if (d.cross(u).squaredNorm() < delta * delta * l2) ++n;
+      if (d.cross(u).squaredNorm() < delta * delta * l2 && ++n >= need) return true;
     }
   }
-  return n;
+  return false;
 }
 
 std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
@@ -64,9 +64,11 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
 
   // Are the rings tracks? The median squared chord between consecutive unit bearings against
   // the one of max_track_step_deg (|u − v|² = 2 − 2 cos θ).
+  // (At most ~1000 pairs, evenly spread: the median needs no more.)
   steps_.clear();
+  const std::size_t stride = std::max<std::size_t>(1, n / 1000);
   for (std::size_t r = 0; r < rings_used; ++r) {
-    for (std::size_t a = ring_start_[r] + 1; a < ring_start_[r + 1]; ++a) {
+    for (std::size_t a = ring_start_[r] + 1; a < ring_start_[r + 1]; a += stride) {
       const Eigen::Vector3d& p = points[order_[a - 1]];
       const Eigen::Vector3d& q = points[order_[a]];
       const double np = p.norm(), nq = q.norm();
@@ -106,7 +108,7 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
       if (r2 > max_r2) continue;
       const std::size_t lo = a >= w1 ? a - w1 : 0;
       const std::size_t hi = std::min(m - 1, a + w1);
-      if (support(track, a, lo, hi, p, tolerance(r2), true) < config_.min_support) {
+      if (!supported(track, a, lo, hi, p, tolerance(r2), true, config_.min_support)) {
         keep[track[a]] = 0;
       }
     }
@@ -129,8 +131,8 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
       for (std::size_t j = s; j < std::min(survivors_.size(), s + w2); ++j) {
         window_.push_back(survivors_[j]);
       }
-      if (support(window_.data(), self, 0, window_.size() - 1, p, tolerance(p.squaredNorm()),
-                  false) >= config_.rescue_min_support) {
+      if (supported(window_.data(), self, 0, window_.size() - 1, p, tolerance(p.squaredNorm()),
+                    false, config_.rescue_min_support)) {
         rescued_[a] = 1;
       }
     }

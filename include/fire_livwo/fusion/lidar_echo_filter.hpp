@@ -90,11 +90,11 @@ class LidarEchoFilter {
   bool skipped() const { return skipped_; }
 
  private:
-  // Pairs among `track[lo..hi]` (without position a) that have p within δ of their line; with
-  // `straddle` only pairs j < a < k and the segment itself, else any pair and up to 1.5
-  // segment lengths beyond its ends.
-  int support(const std::size_t* track, std::size_t a, std::size_t lo, std::size_t hi,
-              const Eigen::Vector3d& p, double delta, bool straddle) const;
+  // Whether at least `need` pairs among `track[lo..hi]` (without position a) have p within δ
+  // of their line (stops counting there); with `straddle` only pairs j < a < k and the segment
+  // itself, else any pair and up to 1.5 segment lengths beyond its ends.
+  bool supported(const std::size_t* track, std::size_t a, std::size_t lo, std::size_t hi,
+                 const Eigen::Vector3d& p, double delta, bool straddle, int need) const;
 
   LidarEchoFilterConfig config_;
   double range_var_;    // σ_r² [m²]
