@@ -65,8 +65,8 @@ odometry:
       # [σ] δ in units of the point's noise √(σ_r² + (r·σ_b)²) (noise.*), at least 5 mm.
       tolerance_sigma: 2.0
       # [deg] A scan whose median angle between consecutive points of a ring exceeds this is not in
-      #   track order: left unfiltered.
-      max_track_step_deg: 5.0
+      #   track order (or too coarse): left unfiltered.
+      max_track_step_deg: 3.0
     # [m] Edge of the downsampling grid cell.
     downsample_voxel_m: 0.2
     # [points] Cap on the points in the update (evenly spread).

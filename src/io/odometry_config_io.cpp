@@ -166,7 +166,8 @@ void visit_config(V& v, OdometryFileConfig& f) {
                   v.number("max_track_step_deg", e.max_track_step_deg, closed(0.0, 180.0),
                            {"deg",
                             "A scan whose median angle between consecutive points of a ring "
-                            "exceeds this is not in track order: left unfiltered."});
+                            "exceeds this is not in track order (or too coarse): left "
+                            "unfiltered."});
                 });
       v.number("downsample_voxel_m", l.downsample_voxel_m, above(0.0),
                {"m", "Edge of the downsampling grid cell."});

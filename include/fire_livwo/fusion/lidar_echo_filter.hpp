@@ -26,9 +26,11 @@
 /// Needs `ring` = the laser index and the points of one laser in acquisition (azimuth) order, as
 /// Livox (line), Velodyne and Ouster drivers deliver them. A cloud without a ring field reads as
 /// one track. A scan whose tracks are not tracks — the median angle between consecutive points
-/// of a ring above `max_track_step_deg` (a shuffled or spiral-ordered cloud) — is left alone and
-/// reported (skipped()). A cloud that interleaves several lasers closely spaced in angle under
-/// one ring passes that check but loses real near points: disable the filter for it.
+/// of a ring above `max_track_step_deg` (a shuffled or spiral-ordered cloud, or tracks so coarse
+/// that their curvature exceeds δ: the simulator's 3 000-point clip scans step 5.7° and kept only
+/// 57 % of the surface in clear air, against 99.3 % at the 10 000-point scans' 1.7°) — is left
+/// alone and reported (skipped()). A cloud that interleaves several lasers closely spaced in angle
+/// under one ring passes that check but loses real near points: disable the filter for it.
 
 #include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/map/point_noise.hpp>
@@ -52,8 +54,8 @@ struct LidarEchoFilterConfig {
   int rescue_min_support = 3;    ///< rescue pass: supporting pairs, ≥ 1
   double tolerance_sigma = 2.0;  ///< δ in units of the point's noise √(σ_r² + (r σ_b)²), > 0
   /// A scan whose median angle between consecutive points of a ring exceeds this is not in
-  /// track order and is left unfiltered (deg, > 0).
-  double max_track_step_deg = 5.0;
+  /// track order (or too coarse for the test) and is left unfiltered (deg, > 0).
+  double max_track_step_deg = 3.0;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
