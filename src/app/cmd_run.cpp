@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -113,6 +114,7 @@ void run_one(const std::string& mode, const RunOptions& o, RunSource& source, bo
     run.add(std::move(m));
     progress.update(source.progress(data_t), data_t, run.recorder().frames(),
                     run.recorder().last_frame_ms());
+    if (run.stopped()) break;  // failed: the rest of the stream is not read (or simulated)
   }
   run.finish();
   progress.update(1.0, data_t, run.recorder().frames(), run.recorder().last_frame_ms(), true);
@@ -146,18 +148,29 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
               bool figures) {
   std::vector<std::unique_ptr<ModeRun>> runs;
   for (const std::string& mode : modes) runs.push_back(std::make_unique<ModeRun>(mode, o, source));
-  constexpr std::size_t kQueueCapacity = 512;  // measurements per mode waiting to be processed
+  // Measurements per mode waiting to be processed: ≈ 14 s of the simulated mine's stream (≈ 50 MB
+  // of shared scans and images), so that the producer runs on through a stretch where one mode is
+  // slow instead of leaving a core idle; handed over in batches of ≈ 0.2 s
+  // (measurement_fanout.hpp).
+  constexpr std::size_t kQueueCapacity = 4096;
+  constexpr std::size_t kQueueBatch = 64;
   std::vector<std::unique_ptr<MeasurementQueue>> queues;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    queues.push_back(std::make_unique<MeasurementQueue>(kQueueCapacity));
+    queues.push_back(std::make_unique<MeasurementQueue>(kQueueCapacity, kQueueBatch));
   }
   std::vector<std::string> errors(runs.size());
   std::vector<std::thread> workers;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     workers.emplace_back([&, i] {
       try {
-        std::shared_ptr<const Measurement> m;
-        while (queues[i]->pop(m)) runs[i]->add(*m);
+        std::deque<MeasurementQueue::Item> batch;
+        while (!runs[i]->stopped() && queues[i]->pop_all(batch)) {
+          for (const MeasurementQueue::Item& m : batch) {
+            runs[i]->add(*m);
+            if (runs[i]->stopped()) break;
+          }
+        }
+        if (runs[i]->stopped()) queues[i]->abandon();  // failed: release the producer
         runs[i]->finish();
       } catch (const std::exception& e) {
         errors[i] = e.what();
@@ -317,6 +330,9 @@ void add_run(CLI::App& sub) {
       ->check(CLI::PositiveNumber);
   sub.add_option("--max-err-pct", o->failure.max_err_pct, "... and above this % of the distance")
       ->check(CLI::PositiveNumber);
+  sub.add_flag("--continue-after-failure", o->continue_after_failure,
+               "keep running a mode after its failure (default: it stops there; its scores end "
+               "at the failure either way)");
   sub.add_option("--downsample", o->downsample_m, "LIO downsampling cell [m] (default 0.2)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--max-points", o->max_points, "LIO points per update (default 1800)")

@@ -215,6 +215,7 @@ struct ModeRun::Impl {
   std::unique_ptr<Pipeline> pipeline;
   LioFrame frame;
   FrameHook hook;
+  bool stopped = false;  // failed, and not continuing after the failure
   std::chrono::steady_clock::time_point t_start;
   double wall_s = 0.0;
 };
@@ -232,16 +233,27 @@ void ModeRun::set_frame_hook(FrameHook hook) { impl_->hook = std::move(hook); }
 
 const VoxelMap& ModeRun::map() const { return impl_->pipeline->map(); }
 
+bool ModeRun::stopped() const { return impl_->stopped; }
+
 void ModeRun::add(Measurement m) {
   Impl& r = *impl_;
+  if (r.stopped) return;
   r.assembler.add(std::move(m));
-  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder, r.hook);
+  process_ready_frames();
+}
+
+void ModeRun::process_ready_frames() {
+  Impl& r = *impl_;
+  while (!r.stopped && r.assembler.next(r.frame)) {
+    r.pipeline->process(r.frame, r.recorder, r.hook);
+    r.stopped = r.recorder.failed() && !r.options.continue_after_failure;
+  }
 }
 
 void ModeRun::finish() {
   Impl& r = *impl_;
   r.assembler.finish();
-  while (r.assembler.next(r.frame)) r.pipeline->process(r.frame, r.recorder, r.hook);
+  process_ready_frames();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t_start).count();
 
   const FrameAssemblerStats& as = r.assembler.stats();

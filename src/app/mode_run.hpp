@@ -36,8 +36,11 @@ class ModeRun {
 
   /// The mode's name.
   const std::string& mode() const;
-  /// One measurement, in time order; processes every frame it completes.
+  /// One measurement, in time order; processes every frame it completes. Once the run failed
+  /// (and RunOptions::continue_after_failure is false) it is ignored: see stopped().
   void add(Measurement m);
+  /// The run failed and stopped processing (its outputs end at the failure frame).
+  bool stopped() const;
   /// Flushes the assembler, then checks that the run saw IMU and scans and initialised (throws
   /// CommandError naming the topic otherwise) and scores the run.
   void finish();
@@ -58,6 +61,7 @@ class ModeRun {
   const VoxelMap& map() const;
 
  private:
+  void process_ready_frames();  // the assembler's complete frames, until the run stops
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -38,6 +38,10 @@ struct RunOptions {
   double max_time_s = std::numeric_limits<double>::infinity();  ///< stop after this data time
   bool quiet = false;
   FailureCriterion failure;
+  /// Keep processing after the failure criterion fired (`--continue-after-failure`; the ROS node
+  /// always does). By default a failed mode stops there: its scores end at the failure anyway, and
+  /// what would follow is dead reckoning that costs the other modes CPU time.
+  bool continue_after_failure = false;
   // Odometry overrides (NaN / 0 / false: not given, the file or the default stands).
   double downsample_m = std::numeric_limits<double>::quiet_NaN();
   int max_points = 0;

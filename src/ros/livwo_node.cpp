@@ -143,6 +143,7 @@ LivwoNode::LivwoNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeParams param
   options_.calib = params_.calib;
   options_.mode = params_.mode;
   options_.quiet = true;
+  options_.continue_after_failure = true;  // a robot's odometry never stops on its own
   const std::string& m = params_.mode;
   if (app::uses_wheel(m) && !cfg.wheel) {
     ROS_WARN("fire_livwo: ~mode %s reads the wheel, but %s has no sensors.wheel", m.c_str(),

@@ -59,16 +59,16 @@ void ColourMap::add(const std::vector<Vec3d>& points_G, const Image& image,
       continue;
     }
     const VoxelKey key = voxel_key_of(p_G, config_.cell_m);
-    auto it = index_.find(key);
-    if (it == index_.end()) {
+    const std::uint32_t* at = index_.find(key);
+    if (at == nullptr) {
       if (cells_.size() >= static_cast<std::size_t>(config_.max_cells)) {
         ++stats_.cells_refused;
         continue;
       }
-      it = index_.emplace(key, static_cast<std::uint32_t>(cells_.size())).first;
+      at = index_.try_emplace(key, static_cast<std::uint32_t>(cells_.size())).first;
       cells_.emplace_back();
     }
-    Cell& c = cells_[it->second];
+    Cell& c = cells_[*at];
     c.p_sum += p_G;
     c.rgb_sum += pixel_rgb(image, static_cast<int>(std::lround(uv.y())),
                            static_cast<int>(std::lround(uv.x())));

@@ -6,6 +6,12 @@ if(FIRE_LIVWO_HAVE_OPENCV)
   target_include_directories(test_run_figures PRIVATE "${PROJECT_SOURCE_DIR}/src/app")
 endif()
 
+# The fan-out queue of `run --modes` (src/app/measurement_fanout.hpp, header-only).
+find_package(Threads REQUIRED)
+fire_livwo_add_test(test_measurement_fanout SOURCES test_measurement_fanout.cpp
+                    LIBS fire_livwo::sensors Threads::Threads)
+target_include_directories(test_measurement_fanout PRIVATE "${PROJECT_SOURCE_DIR}/src/app")
+
 # The fire_livwo program end to end: each test runs one subcommand on small fixtures.
 if(NOT TARGET fire_livwo_cli)
   return()

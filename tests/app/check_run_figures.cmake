@@ -2,7 +2,8 @@
 # and checks that each mode's folder has trajectory.png and degeneracy.png and DIR has
 # trajectories.png, all 1400×900 PNGs; that summary.json has `switches` (ordered stretches of the
 # adaptive policy's modes covering every frame); that a run made to fail at once still writes its
-# figures; and that --no-figures writes none.
+# figures and stops there (--continue-after-failure runs on, same failure); and that --no-figures
+# writes none.
 #   cmake -DCLI=... -DSCENARIO=... -DOUT=... -P check_run_figures.cmake
 
 # Width and height from a PNG's IHDR chunk.
@@ -93,6 +94,28 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "FAILED at")
 endif()
 expect_png("${OUT}/failed/trajectory.png")
 expect_png("${OUT}/failed/degeneracy.png")
+# It stopped at the failure; --continue-after-failure runs it to the end of the 15 s (the scores
+# still end at the failure in both).
+execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --mode lio --out "${OUT}/failed_on"
+                        --quiet --no-figures --max-err 0.0001 --max-err-pct 0.0001 --max-time 15
+                        --continue-after-failure
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "FAILED at")
+  message(FATAL_ERROR "the failing run with --continue-after-failure: status ${rc}: ${err}\n${out}")
+endif()
+file(STRINGS "${OUT}/failed/frames.csv" stopped_rows)
+file(STRINGS "${OUT}/failed_on/frames.csv" continued_rows)
+list(LENGTH stopped_rows n_stopped)
+list(LENGTH continued_rows n_continued)
+file(READ "${OUT}/failed/summary.json" stopped_json)
+file(READ "${OUT}/failed_on/summary.json" continued_json)
+string(REGEX MATCH "\"failure_t_s\": [^,]*" stopped_t "${stopped_json}")
+string(REGEX MATCH "\"failure_t_s\": [^,]*" continued_t "${continued_json}")
+if(NOT n_continued GREATER 100 OR NOT n_stopped LESS n_continued
+   OR NOT stopped_t STREQUAL continued_t OR stopped_t STREQUAL "")
+  message(FATAL_ERROR "stop at the failure: ${n_stopped} rows stopped, ${n_continued} continued; "
+                      "${stopped_t} / ${continued_t}")
+endif()
 
 execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --mode lio --out "${OUT}/none"
                         --quiet --no-figures --max-time 15

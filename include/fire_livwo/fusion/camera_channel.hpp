@@ -40,6 +40,7 @@
 #include <fire_livwo/fusion/camera_channel_config.hpp>
 #include <fire_livwo/fusion/channel.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
+#include <fire_livwo/map/detail/voxel_table.hpp>
 #include <fire_livwo/map/voxel_key.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
 #include <fire_livwo/vision/colour_map.hpp>
@@ -60,7 +61,6 @@
 #include <optional>
 #include <string>
 #include <type_traits>
-#include <unordered_set>
 #include <vector>
 
 namespace fire_livwo {
@@ -109,7 +109,9 @@ class CameraChannel {
       : config_(validated(config)),
         rig_(checked(rig)),
         camera_(rig.intrinsics),
-        vmap_(config.map, camera_) {}
+        vmap_(config.map, camera_) {
+    view_bound();
+  }
 
   /// "camera".
   const char* name() const { return "camera"; }
@@ -180,6 +182,7 @@ class CameraChannel {
     const Pose T_img = ctx.track->empty() ? Pose{} : ctx.track->pose_at(t_image_);
     T_Ie_C_ = to_iso(T_e.inverse() * T_img * rig_.T_I_C);
     body_points(*ctx.frame, *ctx.track, T_e);
+    view_scan();
     image_ = img;  // the frame outlives this process() call's insert()
     have_image_ = true;
     report.has_data = true;
@@ -331,16 +334,17 @@ class CameraChannel {
       ++p->times_used;
       vmap_.observe(*p, pyramid_, config_.levels, uv, T_G_C, tau, frame_id_);
     }
-    // Candidates at the posterior: P^map_L (and P^map_R) on planes.
+    // Candidates at the posterior: P^map_L (and P^map_R) on planes, those inside the image (the
+    // others cannot become patches). The depth image is prepare()'s: the camera's pose in the
+    // frame-end body does not depend on the state.
     const Eigen::Isometry3d T_G_Ie = body_pose(x);
     candidates_.clear();
-    for (std::size_t i = 0; i < scan_Ie_.size(); ++i) {
+    for (const std::uint32_t i : in_view_) {
       candidates_.push_back(VisualCandidate{T_G_Ie * scan_Ie_[i], scan_source_[i]});
     }
-    render_depth(T_C_G * T_G_Ie);
     vmap_.add_points(map, candidates_, occupied, pyramid_, config_.levels, T_G_C, tau, frame_id_,
                      &depth_, config_.screen);
-    colour(T_G_C);
+    colour(T_G_Ie, T_G_C);
     return 0;
   }
 
@@ -442,22 +446,65 @@ class CameraChannel {
     }
   }
 
-  // Every image_stride-th accepted image colours the LiDAR points of the scan at the posterior
-  // (candidates_), with the occlusion test against the depth image just rendered from them.
-  void colour(const Eigen::Isometry3d& T_G_C) {
+  // Every image_stride-th accepted image colours the LiDAR points of the scan at the posterior,
+  // with the occlusion test against the scan's depth image (all of them are offered: the colour
+  // map counts what it could not see).
+  void colour(const Eigen::Isometry3d& T_G_Ie, const Eigen::Isometry3d& T_G_C) {
     const ColourMapConfig& c = config_.colour_map;
     if (!c.enabled || image_ == nullptr || colour_images_++ % c.image_stride != 0) return;
     colour_points_.clear();
-    for (const VisualCandidate& v : candidates_) {
-      if (v.source == PointSource::kLidar) colour_points_.push_back(v.p_G);
+    for (std::size_t i = 0; i < scan_Ie_.size(); ++i) {
+      if (scan_source_[i] == PointSource::kLidar) colour_points_.push_back(T_G_Ie * scan_Ie_[i]);
     }
     colour_map_.add(colour_points_, *image_, camera_, T_G_C, &depth_, config_.screen);
   }
 
-  void render_depth(const Eigen::Isometry3d& T_C_Ie) {
-    points_C_.clear();
-    for (const Vec3d& p : scan_Ie_) points_C_.push_back(T_C_Ie * p);
-    render_sparse_depth(points_C_, camera_, depth_);
+  // Normalised-coordinate bound of the image's rays: the border pixels unprojected, 10 % wider.
+  // A point beyond it is not projected at all (a distortion polynomial that folds back would put
+  // far off-axis points into the image).
+  void view_bound() {
+    double bx = 0.0, by = 0.0;
+    const int w = camera_.width(), h = camera_.height();
+    const auto border = [&](double u, double v) {
+      const Vec2d xy = camera_.unproject_normalised(Vec2d(u, v));
+      if (xy.allFinite()) bx = std::max(bx, std::abs(xy.x())), by = std::max(by, std::abs(xy.y()));
+    };
+    for (int u = 0; u < w; ++u) border(u, 0.0), border(u, h - 1.0);
+    for (int v = 0; v < h; ++v) border(0.0, v), border(w - 1.0, v);
+    view_x_ = 1.1 * bx + 0.01;
+    view_y_ = 1.1 * by + 0.01;
+    view_nx_ = std::sqrt(1.0 + view_x_ * view_x_);
+    view_ny_ = std::sqrt(1.0 + view_y_ * view_y_);
+  }
+
+  // The scan in C, the points that project into the image (in_view_) and their sparse depth
+  // image, once a frame: T_Ie_C_ is fixed for the frame, so selection and insertion see the same.
+  void view_scan() {
+    const Eigen::Isometry3d T_C_Ie = T_Ie_C_.inverse();
+    points_C_.resize(scan_Ie_.size());
+    in_view_.clear();
+    view_C_.clear();
+    for (std::size_t i = 0; i < scan_Ie_.size(); ++i) {
+      const Vec3d p = T_C_Ie * scan_Ie_[i];
+      points_C_[i] = p;
+      if (!PinholeCamera::is_in_front(p) || std::abs(p.x()) > view_x_ * p.z() ||
+          std::abs(p.y()) > view_y_ * p.z() ||
+          !camera_.in_image(camera_.project(p, nullptr), 0.0)) {
+        continue;
+      }
+      in_view_.push_back(static_cast<std::uint32_t>(i));
+      view_C_.push_back(p);
+    }
+    render_sparse_depth(view_C_, camera_, depth_);
+  }
+
+  // True when a map voxel holding scan point p_C (its `diagonal` in m) may reach into the view:
+  // p_C lies within the diagonal of the bound's frustum. Voxels that fail hold no visual point the
+  // selection could see.
+  // (The side planes |x| = view_x_·z have the normals (±1, 0, −view_x_)/view_nx_.)
+  bool near_view(const Vec3d& p_C, double diagonal) const {
+    return p_C.z() > -diagonal && std::abs(p_C.x()) - view_x_ * p_C.z() <= diagonal * view_nx_ &&
+           std::abs(p_C.y()) - view_y_ * p_C.z() <= diagonal * view_ny_;
   }
 
   // Selection at x̂, then per selected point and level the warped reference patch and factor.
@@ -465,20 +512,22 @@ class CameraChannel {
     const Eigen::Isometry3d T_G_Ie = body_pose(x);
     keys_.clear();
     const double vs = map_->config().voxel_size_m;
-    // The scan's ~10⁴ points fall in a few hundred voxels: a hash set keeps one key each, so
-    // only those are sorted (sorting all keys took 6 % of a `full` frame).
+    // The voxels of the scan points near the view (the others cannot hold a visible point): the
+    // ~10⁴ points fall in a few hundred voxels, a hash set keeps one key each, only those are
+    // sorted.
     key_set_.clear();
-    for (const Vec3d& p : scan_Ie_) {
-      const VoxelKey k = voxel_key_of(T_G_Ie * p, vs);
-      if (key_set_.insert(k).second) keys_.push_back(k);
+    const double diagonal = std::sqrt(3.0) * vs;
+    for (std::size_t i = 0; i < scan_Ie_.size(); ++i) {
+      if (!near_view(points_C_[i], diagonal)) continue;  // its voxel lies outside the view
+      const VoxelKey k = voxel_key_of(T_G_Ie * scan_Ie_[i], vs);
+      if (key_set_.try_emplace(k, 1).second) keys_.push_back(k);
     }
     for (const VisualPointRef& r : last_refs_) {
-      if (key_set_.insert(r.key).second) keys_.push_back(r.key);
+      if (key_set_.try_emplace(r.key, 1).second) keys_.push_back(r.key);
     }
     std::sort(keys_.begin(), keys_.end(), [](const VoxelKey& a, const VoxelKey& b) {
       return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
     });
-    render_depth(T_G_C.inverse() * T_G_Ie);
     selected_ = vmap_.select(*map_, keys_, T_G_C, config_.levels, &depth_, config_.screen);
     if (static_cast<int>(selected_.size()) > config_.max_patches) {
       std::sort(selected_.begin(), selected_.end(),
@@ -679,7 +728,11 @@ class CameraChannel {
   double tau_rec_ = std::numeric_limits<double>::quiet_NaN();
   double first_exposure_s_ = 0.0;
   Eigen::Isometry3d T_Ie_C_ = Eigen::Isometry3d::Identity();
-  std::vector<Vec3d> scan_Ie_, points_C_;
+  std::vector<Vec3d> scan_Ie_;            // scan (and radar) points in I(t_e)
+  std::vector<Vec3d> points_C_, view_C_;  // ... in C, and those in view
+  std::vector<std::uint32_t> in_view_;    // indices of the points that project into the image
+  double view_x_ = 1.0, view_y_ = 1.0;    // normalised-coordinate bound of the image's rays
+  double view_nx_ = 1.0, view_ny_ = 1.0;  // √(1 + view_x_²), √(1 + view_y_²)
   std::vector<PointSource> scan_source_;
   std::vector<VisualCandidate> candidates_;
   std::vector<VoxelKey> keys_;
@@ -687,7 +740,7 @@ class CameraChannel {
   ColourMap colour_map_{config_.colour_map};
   std::vector<Vec3d> colour_points_;
   std::size_t colour_images_ = 0;
-  std::unordered_set<VoxelKey, VoxelKeyHash> key_set_;
+  detail::VoxelTable<std::uint8_t> key_set_;  // keys_ seen (open addressing)
   GreyImage depth_;
   std::vector<VisibleVisualPoint> selected_;
   std::vector<VisualPointRef> last_refs_;

@@ -18,11 +18,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <fire_livwo/core/detail/require.hpp>
 #include <fire_livwo/map/coloured_point.hpp>
+#include <fire_livwo/map/detail/voxel_table.hpp>
 #include <fire_livwo/map/voxel_key.hpp>
 #include <fire_livwo/sensors/image.hpp>
 #include <fire_livwo/vision/image_pyramid.hpp>
@@ -92,7 +92,9 @@ class ColourMap {
     std::uint32_t n = 0;
   };
   ColourMapConfig config_;
-  std::unordered_map<VoxelKey, std::uint32_t, VoxelKeyHash> index_;
+  // Cell index by key: open addressing (a std::unordered_map of 10⁶ cells cost a cache miss per
+  // node and was the colour map's main cost).
+  detail::VoxelTable<std::uint32_t> index_;
   std::vector<Cell> cells_;
   ColourMapStats stats_;
 };
