@@ -5,7 +5,6 @@ function(fire_livwo_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE FIRE_LIVWO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   fire_livwo_target_defaults(${name})
 endfunction()
 

@@ -14,7 +14,13 @@ case "$flavour" in
 esac
 dir="$root/build/$flavour"
 launcher=()
-if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
+if command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  # Paths under the repository are hashed relative to the build directory, so a fresh clone
+  # elsewhere (CI) reuses the objects of this one (no command line holds another absolute path
+  # into the repository: tests/support/test_paths.hpp).
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
+fi
 cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DFIRE_LIVWO_WERROR=ON \
   "${launcher[@]}" "${extra[@]}" "$@" >&2

@@ -11,6 +11,8 @@
 #include <fire_livwo/sim/scenario.hpp>
 #include <fire_livwo/sim/simulator.hpp>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace test {
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fusion/liv_test_utils.hpp"
+#include "support/test_paths.hpp"
 
 namespace fire_livwo {
 namespace {

@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+#include "support/test_paths.hpp"
+
 namespace fl = fire_livwo;
 
 namespace {

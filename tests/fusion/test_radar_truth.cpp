@@ -25,6 +25,7 @@
 #include <string>
 
 #include "fusion/lio_test_utils.hpp"
+#include "support/test_paths.hpp"
 
 namespace fire_livwo {
 namespace {

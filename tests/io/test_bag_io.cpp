@@ -19,6 +19,7 @@
 #include <fire_livwo/sim/simulator.hpp>
 
 #include "io_test_utils.hpp"
+#include "support/test_paths.hpp"
 
 namespace fire_livwo {
 namespace {

@@ -20,6 +20,8 @@
 #include <fire_livwo/io/odometry_config_io.hpp>
 #include <fire_livwo/io/sensor_bag_config.hpp>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 

@@ -26,6 +26,7 @@
 
 #include "io/io_test_utils.hpp"
 #include "livox_custom_msg.hpp"
+#include "support/test_paths.hpp"
 
 // livox_ros_driver2/CustomMsg as Livox's second driver writes it: the driver-1 message under the
 // other package name (its own ROS type here; the md5sum is the same by ROS1's hashing rules).

@@ -12,6 +12,8 @@
 #include <fire_livwo/map/pcd_io.hpp>
 #include <fire_livwo/map/voxel_map.hpp>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 

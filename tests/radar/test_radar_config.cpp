@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 

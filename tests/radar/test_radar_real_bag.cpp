@@ -18,6 +18,8 @@
 #include <variant>
 #include <vector>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 

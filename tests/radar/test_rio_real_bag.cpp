@@ -18,6 +18,8 @@
 #include <string>
 #include <variant>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 

@@ -12,6 +12,8 @@
 #include <fire_livwo/map/pcd_io.hpp>
 #include <fire_livwo/registration/voxel_map_registration.hpp>
 
+#include "support/test_paths.hpp"
+
 namespace fire_livwo {
 namespace {
 
