@@ -1,5 +1,6 @@
 // The camera channel's visual update per frame (fusion/camera_channel.hpp): on a 640×512 image of
-// a textured corridor, ≈ 400 visual map points selected on a 28 px grid, 3 pyramid levels —
+// a textured corridor, the visual map points selected on a 28 px grid (≈ 50 seeded by one image,
+// ≈ 200 by sixteen, ≈ 240 by 32 with a denser scan), 3 pyramid levels —
 // prepare (pyramid, O_V, scan into the body), begin_update (selection, warps, reference patches,
 // coarse-to-fine pre-alignment), the filter's iterated update on level 0 and finish; and, apart,
 // insert() (observations, new points from the scan's plane candidates).
@@ -13,6 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace fl = fire_livwo;
@@ -85,11 +89,12 @@ struct Scene {
     K.k1 = -0.03;
     return K;
   }
-  fl::Frame frame(const fl::Pose& T, double t, double gain) const {
+  // The scan keeps every `stride`-th corridor point (0.05 m grid) within 10 m in front.
+  fl::Frame frame(const fl::Pose& T, double t, double gain, std::size_t stride = 4) const {
     fl::Frame f;
     f.scan.t = t, f.t_end = t;
     const fl::Pose inv = T.inverse();
-    for (std::size_t i = 0; i < points.size(); i += 4) {
+    for (std::size_t i = 0; i < points.size(); i += stride) {
       const Vec3d p = inv * points[i];
       if (p.x() < 0.3 || p.norm() > 10.0) continue;
       fl::LidarPoint lp;
@@ -131,54 +136,79 @@ fl::PoseTrack track_at(const fl::LivState& x, double t) {
   return tr;
 }
 
+// One frame of the channel against `scene.map`: prepare, selection, the filter's iterated update
+// from `x` (prior P), finish; with `insert`, the frame's observations and new points after it.
+int channel_frame(fl::CameraChannel<fl::LivState>& channel, fl::VoxelMap& map, const fl::Frame& f,
+                  const fl::LivState& x,
+                  const Eigen::Matrix<double, fl::LivState::kDof, fl::LivState::kDof>& P,
+                  bool insert) {
+  const fl::PoseTrack tr = track_at(x, f.t_end);
+  fl::ChannelContext<fl::LivState> ctx;
+  ctx.frame = &f, ctx.track = &tr, ctx.x = &x, ctx.map = &map;
+  ctx.P = &P;
+  fl::ChannelReport rep;
+  channel.prepare(ctx, rep);
+  fl::IteratedEskf<fl::LivState> filter(x, P);
+  channel.begin_update(filter.state(), filter.covariance());
+  filter.update(fl::IeskfOptions{4, 1e-3}, channel);
+  channel.finish(filter.state(), rep);
+  if (insert) channel.insert(map, filter.state(), Eigen::Matrix<double, 6, 6>::Zero());
+  return rep.matched;
+}
+
+// The visual map seeded by `seeds` images (the first at T1, the others spread over 0.8 m of the
+// corridor and ±0.06 rad of yaw around the update's pose T2, each adding points to the grid cells
+// the earlier ones left empty), then the frame at T2 from a prior 1–1.5 cm and 0 rad off.
 struct Bench {
   Scene scene;
   fl::CameraChannel<fl::LivState> channel{scene.config, scene.rig};
   fl::Frame f2;
   fl::LivState x_hat;
   Eigen::Matrix<double, fl::LivState::kDof, fl::LivState::kDof> P;
-  Bench() {
+  Bench(int seeds, std::size_t stride) {
     channel.set_weight(1.0);
-    const fl::Pose T1{Eigen::Matrix3d::Identity(), Vec3d(0.0, 0.1, 1.2)};
-    const fl::Frame f1 = scene.frame(T1, 1.0, 1.0);
-    const fl::LivState x1 = state_at(T1);
-    const fl::PoseTrack tr = track_at(x1, 1.0);
-    fl::ChannelContext<fl::LivState> ctx;
-    ctx.frame = &f1, ctx.track = &tr, ctx.x = &x1, ctx.map = &scene.map;
-    fl::ChannelReport rep;
-    channel.prepare(ctx, rep);
-    channel.insert(scene.map, x1, Eigen::Matrix<double, 6, 6>::Zero());
-    const fl::Pose T2{Eigen::AngleAxisd(0.03, Vec3d::UnitZ()).toRotationMatrix(),
-                      Vec3d(0.25, 0.05, 1.22)};
-    f2 = scene.frame(T2, 2.0, 0.9);
-    x_hat = state_at(T2);
-    x_hat.get<fl::nav::p_G_I>() += Vec3d(0.01, -0.01, 0.005);
     fl::ComponentSigmas<fl::LivState> s(0.1);
     s.set<fl::nav::R_G_I>(0.01), s.set<fl::nav::p_G_I>(0.03), s.set<fl::nav::inv_exposure>(0.3);
     P = s.covariance();
+    for (int i = 0; i < seeds; ++i) {
+      const double u = seeds > 1 ? static_cast<double>(i) / (seeds - 1) : 0.0;
+      const fl::Pose T =
+          i == 0
+              ? fl::Pose{Eigen::Matrix3d::Identity(), Vec3d(0.0, 0.1, 1.2)}
+              : fl::Pose{
+                    Eigen::AngleAxisd(0.03 + 0.12 * (u - 0.5), Vec3d::UnitZ()).toRotationMatrix(),
+                    Vec3d(-0.15 + 0.8 * u, 0.05 + 0.3 * (u - 0.5), 1.2 + 0.1 * (u - 0.5))};
+      const fl::Frame f = scene.frame(T, 1.0 + 0.1 * i, 1.0, stride);
+      channel_frame(channel, scene.map, f, state_at(T), P, true);
+    }
+    const fl::Pose T2{Eigen::AngleAxisd(0.03, Vec3d::UnitZ()).toRotationMatrix(),
+                      Vec3d(0.25, 0.05, 1.22)};
+    f2 = scene.frame(T2, 10.0, 0.9, stride);
+    x_hat = state_at(T2);
+    x_hat.get<fl::nav::p_G_I>() += Vec3d(0.01, -0.01, 0.005);
   }
   // One frame's visual update; returns the level-0 patches used.
-  int update() {
-    const fl::PoseTrack tr = track_at(x_hat, 2.0);
-    fl::ChannelContext<fl::LivState> ctx;
-    ctx.frame = &f2, ctx.track = &tr, ctx.x = &x_hat, ctx.map = &scene.map, ctx.P = &P;
-    fl::ChannelReport rep;
-    channel.prepare(ctx, rep);
-    fl::IteratedEskf<fl::LivState> filter(x_hat, P);
-    channel.begin_update(filter.state(), filter.covariance());
-    filter.update(fl::IeskfOptions{4, 1e-3}, channel);
-    channel.finish(filter.state(), rep);
-    return rep.matched;
-  }
+  int update() { return channel_frame(channel, scene.map, f2, x_hat, P, false); }
 };
 
-Bench& bench() {
-  static Bench b;
-  return b;
+// One scene per (seeds, stride), built on first use.
+Bench& bench(int seeds, int stride) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Bench>> benches;
+  std::unique_ptr<Bench>& b = benches[{seeds, stride}];
+  if (!b) b = std::make_unique<Bench>(seeds, static_cast<std::size_t>(stride));
+  return *b;
+}
+
+// Arguments: seeding images, scan stride. (1, 4): one image's ≈ 50 points, the figure recorded
+// since 2026-12-16; (16, 4): ≈ 200; (32, 2): ≈ 240, as many as this corridor's grid takes (the
+// issue's figure is ≈ 400; the mine's frames use ≈ 70).
+void scene_args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"seeds", "stride"})->Args({1, 4})->Args({16, 4})->Args({32, 2});
+  b->Unit(benchmark::kMillisecond);
 }
 
 void BM_CameraVisualUpdate(benchmark::State& state) {
-  Bench& b = bench();
+  Bench& b = bench(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   int patches = 0;
   for (auto _ : state) benchmark::DoNotOptimize(patches = b.update());
   state.counters["patches"] = patches;
@@ -186,10 +216,10 @@ void BM_CameraVisualUpdate(benchmark::State& state) {
       static_cast<double>(b.channel.stats().patches_used) /
       static_cast<double>(std::max<std::size_t>(1, b.channel.stats().updates));
 }
-BENCHMARK(BM_CameraVisualUpdate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CameraVisualUpdate)->Apply(scene_args);
 
 void BM_CameraInsert(benchmark::State& state) {
-  Bench& b = bench();
+  Bench& b = bench(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   b.update();
   for (auto _ : state) {
     state.PauseTiming();
@@ -198,7 +228,7 @@ void BM_CameraInsert(benchmark::State& state) {
     benchmark::DoNotOptimize(b.channel.insert(map, b.x_hat, Eigen::Matrix<double, 6, 6>::Zero()));
   }
 }
-BENCHMARK(BM_CameraInsert)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CameraInsert)->Apply(scene_args);
 
 }  // namespace
 BENCHMARK_MAIN();
