@@ -422,6 +422,66 @@ TEST(PatchInformation, NuisanceJacobianOfTheFactor) {
   EXPECT_GE(checked, 12);
 }
 
+// linearize_gram + the Gram form of add_patch_information equal linearize + the 64-row form, for
+// both factors, every subset of the nuisances, with and without a carried shift.
+template <class Factor, class State>
+void expect_gram_matches_rows(const Factor& f, const State& x, int seed) {
+  constexpr int K = Factor::kDof;
+  fl::FactorResidual<Factor> r;
+  fl::FactorJacobian<Factor> J;
+  fl::PatchNuisanceJacobian N;
+  ASSERT_TRUE(f.linearize(x, r, &J, &N));
+  fl::PatchGram<K> pg;
+  ASSERT_TRUE(f.linearize_gram(x, pg));
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int subset = 0; subset < 16; ++subset) {
+    const fl::PatchNuisanceSigmas sigma{subset & 1 ? 0.5 : 0.0, subset & 1 ? 0.5 : 0.0,
+                                        subset & 2 ? 0.2 : 0.0, subset & 4 ? 5.0 : 0.0};
+    Eigen::Matrix<double, K, 1> shift;
+    for (int i = 0; i < K; ++i) shift(i) = 1e-3 * n(rng);
+    const bool shifted = (subset & 8) != 0;
+    const Eigen::Matrix<double, fl::kPatchArea, 1> rs = shifted ? (r + J * shift).eval() : r;
+    Eigen::Matrix<double, K, K> H_rows = Eigen::Matrix<double, K, K>::Zero(), H_gram = H_rows;
+    Eigen::Matrix<double, K, 1> g_rows = Eigen::Matrix<double, K, 1>::Zero(), g_gram = g_rows;
+    double c_rows = 0.0, c_gram = 0.0;
+    const double ns = 1.0 + 0.5 * (subset % 3);
+    fl::add_patch_information(J, rs, N, sigma, ns, H_rows, g_rows, c_rows);
+    fl::add_patch_information(pg, sigma, ns, H_gram, g_gram, c_gram, shifted ? &shift : nullptr);
+    EXPECT_LT((H_gram - H_rows).norm(), 1e-9 * H_rows.norm()) << subset;
+    EXPECT_LT((g_gram - g_rows).norm(), 1e-9 * (1.0 + g_rows.norm())) << subset;
+    EXPECT_NEAR(c_gram, c_rows, 1e-9 * (1.0 + c_rows)) << subset;
+  }
+}
+
+TEST(PatchInformation, GramFormEqualsTheRows) {
+  const Scene& sc = scene();
+  const std::vector<fl::Vec3d> pts = sc.points();
+  ASSERT_GE(pts.size(), 10u);
+  const ExpoState x = Scene::state_at(sc.T_G_Cc, 0.8);
+  int checked = 0;
+  for (std::size_t i = 0; i < pts.size(); i += 3) {
+    for (int level = 0; level < 3; ++level) {
+      fl::PhotometricPatch m;
+      m.p_G = pts[i];
+      m.level = level;
+      m.sigma = 4.0;
+      m.ref_inv_exposure = 1.0;
+      m.inv_exposure = 0.8;
+      for (int k = 0; k < fl::kPatchArea; ++k)
+        m.reference(k) = 100.0 + 3.0 * (k % 7) - 2.0 * (k / 9);
+      const fl::PhotometricFactor f(sc.cur.level(level), sc.camera, T_I_C(), m);
+      fl::FactorResidual<fl::PhotometricFactor> r;
+      if (!f.linearize(x, r)) continue;
+      expect_gram_matches_rows(f, x, static_cast<int>(i) * 3 + level);
+      const fl::PhotometricFixedExposureFactor ff(sc.cur.level(level), sc.camera, T_I_C(), m);
+      expect_gram_matches_rows(ff, x, static_cast<int>(i) * 3 + level + 1000);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 6);
+}
+
 // add_patch_information equals the explicit 64×64 inverse of R = ns·I + N Σ Nᵀ (any subset of
 // the nuisances), reduces to JᵀJ/ns without nuisances, bounds a patch's pose information by the
 // image point's Mᵀ M / σ_u², and a pure brightness change of the patch gives no pose gradient.

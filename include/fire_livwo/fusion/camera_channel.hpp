@@ -262,14 +262,11 @@ class CameraChannel {
     double cost = 0.0;
     int n = 0;
     const VecK shift = iteration == 0 ? local_minus(x, x_star_) : VecK::Zero();
-    FactorResidual<Factor> r;
-    FactorJacobian<Factor> J;
-    PatchNuisanceJacobian G;
+    PatchGram<K> pg;
     for (std::size_t i = 0; i < factors_[0].size(); ++i) {
       if (!alive_[i]) continue;
-      if (!factors_[0][i].linearize(iteration == 0 ? x_star_ : x, r, &J, &G)) continue;
-      if (iteration == 0) r += J * shift;
-      add_patch(J, r, G, noise_scale_, H, g, cost);
+      if (!factors_[0][i].linearize_gram(iteration == 0 ? x_star_ : x, pg)) continue;
+      add_patch(pg, noise_scale_, H, g, cost, iteration == 0 ? &shift : nullptr);
       ++n;
     }
     if (n == 0) return;
@@ -577,15 +574,13 @@ class CameraChannel {
     double cost = 0.0;
     MatK Hm = MatK::Zero();
     VecK gm = VecK::Zero();
-    FactorResidual<Factor> r;
-    FactorJacobian<Factor> J;
-    PatchNuisanceJacobian G;
+    PatchGram<K> pg;
     double cost_m = 0.0;
     int n = 0;
     for (std::size_t i = 0; i < fs.size(); ++i) {
       if (l == 0 && !alive_[i]) continue;
-      if (!fs[i].linearize(x_star_, r, &J, &G)) continue;
-      add_patch(J, r, G, 1.0, Hm, gm, cost_m);
+      if (!fs[i].linearize_gram(x_star_, pg)) continue;
+      add_patch(pg, 1.0, Hm, gm, cost_m, nullptr);
       ++n;
     }
     if (n < config_.min_patches) return false;
@@ -650,27 +645,26 @@ class CameraChannel {
   }
   // The information of the level-0 patches alive at x (add_patch with the noise scale ns).
   MatK information_at(const State& x, double ns) const {
-    FactorResidual<Factor> r;
-    FactorJacobian<Factor> J;
-    PatchNuisanceJacobian G;
+    PatchGram<K> pg;
     MatK H = MatK::Zero();
     VecK g = VecK::Zero();
     double cost = 0.0;
     for (std::size_t i = 0; i < factors_[0].size(); ++i) {
-      if (!alive_[i] || !factors_[0][i].linearize(x, r, &J, &G)) continue;
-      add_patch(J, r, G, ns, H, g, cost);
+      if (!alive_[i] || !factors_[0][i].linearize_gram(x, pg)) continue;
+      add_patch(pg, ns, H, g, cost, nullptr);
     }
     return H * weight_;
   }
 
-  // One patch's rows with its nuisances (position, gain, offset) marginalised
-  // (patch_information.hpp; σ from the config).
-  void add_patch(const FactorJacobian<Factor>& J, const FactorResidual<Factor>& r,
-                 const PatchNuisanceJacobian& G, double ns, MatK& H, VecK& g, double& cost) const {
+  // One patch's rows with its nuisances (position, gain, offset) marginalised, from its Gram
+  // matrix (patch_information.hpp; σ from the config); with `shift` the residual is first moved
+  // to r + J·shift (the linearisation at x* carried to x).
+  void add_patch(const PatchGram<K>& pg, double ns, MatK& H, VecK& g, double& cost,
+                 const VecK* shift) const {
     const PatchNuisanceSigmas sigma{config_.patch_position_sigma_px,
                                     config_.patch_position_sigma_px, config_.patch_gain_sigma,
                                     config_.patch_offset_sigma_grey};
-    add_patch_information(J, r, G, sigma, ns, H, g, cost);
+    add_patch_information(pg, sigma, ns, H, g, cost, shift);
   }
   std::size_t alive_count() const {
     return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), true));

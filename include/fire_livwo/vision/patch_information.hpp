@@ -34,6 +34,19 @@ using PatchNuisanceJacobian = Eigen::Matrix<double, kPatchArea, 4>;
 /// relative gain [-], offset [grey levels]. A σ of 0 leaves that nuisance out.
 using PatchNuisanceSigmas = std::array<double, 4>;
 
+/// One patch's linearisation reduced to what its information needs
+/// (PhotometricPatchFactor::linearize_gram). Every column of J and of N is a linear map of four
+/// per-pixel basis columns B = [(τ/σ) g_u, (τ/σ) g_v, I_l/σ, 1] (g the level-l image gradient):
+/// J = B·T_J and N = B·diag(t_N), with t_N = (2^−l, 2^−l, τ, τ/σ). So the 64-row products of
+/// add_patch_information reduce to the 5×5 Gram matrix of [B | r] (15 products a pixel instead of
+/// the ≈ 100 of forming J, N and their products).
+template <int K>
+struct PatchGram {
+  Eigen::Matrix<double, 5, 5> G = Eigen::Matrix<double, 5, 5>::Zero();    ///< [B | r]ᵀ [B | r]
+  Eigen::Matrix<double, 4, K> T_J = Eigen::Matrix<double, 4, K>::Zero();  ///< J = B·T_J
+  Eigen::Vector4d t_N = Eigen::Vector4d::Zero();                          ///< N = B·diag(t_N)
+};
+
 /// Adds one patch's JᵀR⁻¹J, JᵀR⁻¹r and rᵀR⁻¹r to H, g and cost (R above). J: 64×K, r: 64,
 /// ns > 0.
 template <class MatJ, class VecR, class MatH, class VecG>
@@ -64,6 +77,58 @@ void add_patch_information(const Eigen::MatrixBase<MatJ>& J, const Eigen::Matrix
                       4>
       JN = J.transpose().lazyProduct(Na);
   const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> Nr = Na.transpose().lazyProduct(r);
+  H.noalias() -= (JN * ldlt.solve(JN.transpose())) / ns;
+  g.noalias() -= (JN * ldlt.solve(Nr)) / ns;
+  cost -= Nr.dot(ldlt.solve(Nr)) / ns;
+}
+
+/// The same from a patch's Gram matrix (PatchGram), with the residual first moved to
+/// r + J·shift when `shift` is given (a linearisation carried from x* to x). Equal to the 64-row
+/// version up to rounding (tests/vision/test_photometric_factor.cpp).
+template <int K, class MatH, class VecG>
+void add_patch_information(const PatchGram<K>& pg, const PatchNuisanceSigmas& sigma, double ns,
+                           Eigen::MatrixBase<MatH>& H, Eigen::MatrixBase<VecG>& g, double& cost,
+                           const Eigen::Matrix<double, K, 1>* shift = nullptr) {
+  const Eigen::Matrix4d BB = pg.G.template topLeftCorner<4, 4>();
+  Eigen::Vector4d Br = pg.G.template topRightCorner<4, 1>();
+  double rr = pg.G(4, 4);
+  if (shift != nullptr) {  // r' = r + B v, v = T_J·shift
+    const Eigen::Vector4d v = pg.T_J * *shift;
+    const Eigen::Vector4d BBv = BB * v;
+    rr += 2.0 * v.dot(Br) + v.dot(BBv);
+    Br += BBv;
+  }
+  const Eigen::Matrix<double, K, 4> JB = pg.T_J.transpose() * BB;  // Jᵀ B
+  H.noalias() += (JB * pg.T_J) / ns;
+  g.noalias() += (pg.T_J.transpose() * Br) / ns;
+  cost += rr / ns;
+  // The nuisance columns kept (σ > 0): Na = B·D, D the kept columns of diag(t_N).
+  std::array<int, 4> cols{};
+  std::array<double, 4> inv_var{};
+  int m = 0;
+  for (int c = 0; c < 4; ++c) {
+    const double s = sigma[static_cast<std::size_t>(c)];
+    if (!(s > 0.0)) continue;
+    cols[static_cast<std::size_t>(m)] = c;
+    inv_var[static_cast<std::size_t>(m)] = 1.0 / (s * s);
+    ++m;
+  }
+  if (m == 0) return;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> S(m, m);
+  Eigen::Matrix<double, K, Eigen::Dynamic, 0, K, 4> JN(K, m);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> Nr(m);
+  for (int i = 0; i < m; ++i) {
+    const int ci = cols[static_cast<std::size_t>(i)];
+    const double di = pg.t_N(ci);
+    for (int j = 0; j < m; ++j) {
+      const int cj = cols[static_cast<std::size_t>(j)];
+      S(i, j) = di * BB(ci, cj) * pg.t_N(cj);
+    }
+    S(i, i) += ns * inv_var[static_cast<std::size_t>(i)];
+    JN.col(i) = JB.col(ci) * di;
+    Nr(i) = di * Br(ci);
+  }
+  const Eigen::LDLT<decltype(S)> ldlt(S);
   H.noalias() -= (JN * ldlt.solve(JN.transpose())) / ns;
   g.noalias() -= (JN * ldlt.solve(Nr)) / ns;
   cost -= Nr.dot(ldlt.solve(Nr)) / ns;

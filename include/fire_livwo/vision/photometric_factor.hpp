@@ -72,6 +72,8 @@ class PhotometricPatchFactor {
   using Components = std::conditional_t<kEstimateExposure,
                                         ComponentList<nav::R_G_I, nav::p_G_I, nav::inv_exposure>,
                                         ComponentList<nav::R_G_I, nav::p_G_I>>;
+  /// Columns of J: (δθ, δp_G_I[, δτ]).
+  static constexpr int kDof = Components::kDof;
 
   PhotometricPatchFactor() = default;
   /// @param current  level m.level of the current image's pyramid (not owned: it must outlive
@@ -121,50 +123,49 @@ class PhotometricPatchFactor {
   bool linearize(const State& x, FactorResidual<PhotometricPatchFactor>& r,
                  FactorJacobian<PhotometricPatchFactor>* J = nullptr,
                  PatchNuisanceJacobian* N = nullptr) const {
-    const Mat3d& R = x.template get<nav::R_G_I>();
-    const Vec3d p_I = R.transpose() * (m_.p_G - x.template get<nav::p_G_I>());
-    const Vec3d p_C = R_C_I_ * p_I + p_C_I_;
-    if (!PinholeCamera::is_in_front(p_C)) return false;
-    ProjectionJacobian J_pi;
-    const Vec2d uv = camera_.project(p_C, J != nullptr ? &J_pi : nullptr);
-    if (!camera_.in_image(uv, kPatchHalfExtent, m_.level)) return false;
-    const Vec2d c = uv * scale_;
-    const double inv_sigma = 1.0 / m_.sigma;
-    const double tau = inv_exposure(x);
-    const double a = tau * inv_sigma;
-    const double b = m_.ref_inv_exposure * inv_sigma;
-    Eigen::Matrix<double, 2, 6> M;  // ∂(u_i / 2^l)/∂(δθ, δp), shared by the 64 rows
-    if (J != nullptr) {
-      const Eigen::Matrix<double, 2, 3> JR = scale_ * J_pi * R_C_I_;
-      M.leftCols<3>() = JR * so3::hat(p_I);
-      M.rightCols<3>() = -JR * R.transpose();
-    }
-    // The 64 samples lie on a unit grid, so they share one pair of bilinear weights: read the
-    // 9×9 block of pixels under the patch once (sample_bilinear's formula, FAST-LIVO2's trick).
-    const Vec2d s0 = c - Vec2d::Constant(kPatchHalfExtent);
-    int x0 = static_cast<int>(std::floor(s0.x()));
-    int y0 = static_cast<int>(std::floor(s0.y()));
-    x0 = std::min(x0, image_.width - kPatchSize - 1);  // s0 + 7 = w − 1 exactly: last cell
-    y0 = std::min(y0, image_.height - kPatchSize - 1);
-    const double wx = s0.x() - x0, wy = s0.y() - y0;
-    for (int row = 0; row < kPatchSize; ++row) {
-      const float* p0 = image_.data + static_cast<std::ptrdiff_t>(y0 + row) * image_.stride + x0;
-      const float* p1 = p0 + image_.stride;
-      for (int col = 0; col < kPatchSize; ++col) {
-        const int k = row * kPatchSize + col;
-        const double top = p0[col] + wx * (p0[col + 1] - p0[col]);
-        const double bottom = p1[col] + wx * (p1[col + 1] - p1[col]);
-        const double I = top + wy * (bottom - top);
-        r(k) = a * I - b * m_.reference(k);
-        if (J != nullptr) {
-          const double gu = (1.0 - wy) * (p0[col + 1] - p0[col]) + wy * (p1[col + 1] - p1[col]);
-          const double gv = bottom - top;
-          J->template block<1, 6>(k, 0) = (a * gu) * M.row(0) + (a * gv) * M.row(1);
-          if constexpr (kEstimateExposure) (*J)(k, 6) = inv_sigma * I;
-          if (N != nullptr) N->row(k) << a * scale_ * gu, a * scale_ * gv, a * I, a;
-        }
-      }
-    }
+    const bool jac = J != nullptr;
+    return visit_pixels(x, jac,
+                        [&](int k, double I, double res, double gu, double gv, double a,
+                            double inv_sigma, const Eigen::Matrix<double, 2, 6>& M) {
+                          r(k) = res;
+                          if (!jac) return;
+                          J->template block<1, 6>(k, 0) = (a * gu) * M.row(0) + (a * gv) * M.row(1);
+                          if constexpr (kEstimateExposure) (*J)(k, 6) = inv_sigma * I;
+                          if (N != nullptr) N->row(k) << a * scale_ * gu, a * scale_ * gv, a * I, a;
+                        });
+  }
+
+  /// The linearisation of linearize() with J and N, reduced to its Gram matrix
+  /// (patch_information.hpp, PatchGram): what add_patch_information needs, at a fraction of the
+  /// cost. False where linearize() is false.
+  template <class State>
+  bool linearize_gram(const State& x, PatchGram<kDof>& out) const {
+    // The 15 distinct products of b = (a g_u, a g_v, I/σ, 1, r), kept in registers.
+    double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s04 = 0, s11 = 0, s12 = 0, s13 = 0, s14 = 0;
+    double s22 = 0, s23 = 0, s24 = 0, s34 = 0, s44 = 0;
+    double a_x = 0.0, inv_sigma_x = 1.0;
+    Eigen::Matrix<double, 2, 6> M_x = Eigen::Matrix<double, 2, 6>::Zero();
+    const bool ok =
+        visit_pixels(x, true,
+                     [&](int k, double I, double res, double gu, double gv, double a,
+                         double inv_sigma, const Eigen::Matrix<double, 2, 6>& M) {
+                       const double b0 = a * gu, b1 = a * gv, b2 = inv_sigma * I;
+                       s00 += b0 * b0, s01 += b0 * b1, s02 += b0 * b2, s03 += b0, s04 += b0 * res;
+                       s11 += b1 * b1, s12 += b1 * b2, s13 += b1, s14 += b1 * res;
+                       s22 += b2 * b2, s23 += b2, s24 += b2 * res, s34 += res, s44 += res * res;
+                       if (k == 0) a_x = a, inv_sigma_x = inv_sigma, M_x = M;
+                     });
+    if (!ok) return false;
+    const double n = static_cast<double>(kPatchArea);  // Σ 1·1
+    out.G << s00, s01, s02, s03, s04,                  //
+        s01, s11, s12, s13, s14,                       //
+        s02, s12, s22, s23, s24,                       //
+        s03, s13, s23, n, s34,                         //
+        s04, s14, s24, s34, s44;
+    out.T_J.setZero();
+    out.T_J.template block<2, 6>(0, 0) = M_x;
+    if constexpr (kEstimateExposure) out.T_J(2, 6) = 1.0;
+    out.t_N << scale_, scale_, a_x / inv_sigma_x, a_x;
     return true;
   }
 
@@ -236,6 +237,53 @@ class PhotometricPatchFactor {
   const PhotometricPatch& patch() const { return m_; }
 
  private:
+  // The geometry of linearize() (false behind the camera or outside the image), then per pixel k
+  // of the patch f(k, I, r_k, g_u, g_v, a = τ/σ, 1/σ, M) with M = ∂(u_i / 2^l)/∂(δθ, δp) (filled
+  // only with `jac`).
+  template <class State, class PixelFn>
+  bool visit_pixels(const State& x, bool jac, PixelFn&& f) const {
+    const Mat3d& R = x.template get<nav::R_G_I>();
+    const Vec3d p_I = R.transpose() * (m_.p_G - x.template get<nav::p_G_I>());
+    const Vec3d p_C = R_C_I_ * p_I + p_C_I_;
+    if (!PinholeCamera::is_in_front(p_C)) return false;
+    ProjectionJacobian J_pi;
+    const Vec2d uv = camera_.project(p_C, jac ? &J_pi : nullptr);
+    if (!camera_.in_image(uv, kPatchHalfExtent, m_.level)) return false;
+    const Vec2d c = uv * scale_;
+    const double inv_sigma = 1.0 / m_.sigma;
+    const double tau = inv_exposure(x);
+    const double a = tau * inv_sigma;
+    const double b = m_.ref_inv_exposure * inv_sigma;
+    Eigen::Matrix<double, 2, 6> M = Eigen::Matrix<double, 2, 6>::Zero();
+    if (jac) {
+      const Eigen::Matrix<double, 2, 3> JR = scale_ * J_pi * R_C_I_;
+      M.leftCols<3>() = JR * so3::hat(p_I);
+      M.rightCols<3>() = -JR * R.transpose();
+    }
+    // The 64 samples lie on a unit grid, so they share one pair of bilinear weights: read the
+    // 9×9 block of pixels under the patch once (sample_bilinear's formula, FAST-LIVO2's trick).
+    const Vec2d s0 = c - Vec2d::Constant(kPatchHalfExtent);
+    int x0 = static_cast<int>(std::floor(s0.x()));
+    int y0 = static_cast<int>(std::floor(s0.y()));
+    x0 = std::min(x0, image_.width - kPatchSize - 1);  // s0 + 7 = w − 1 exactly: last cell
+    y0 = std::min(y0, image_.height - kPatchSize - 1);
+    const double wx = s0.x() - x0, wy = s0.y() - y0;
+    for (int row = 0; row < kPatchSize; ++row) {
+      const float* p0 = image_.data + static_cast<std::ptrdiff_t>(y0 + row) * image_.stride + x0;
+      const float* p1 = p0 + image_.stride;
+      for (int col = 0; col < kPatchSize; ++col) {
+        const int k = row * kPatchSize + col;
+        const double top = p0[col] + wx * (p0[col + 1] - p0[col]);
+        const double bottom = p1[col] + wx * (p1[col + 1] - p1[col]);
+        const double I = top + wy * (bottom - top);
+        const double gu = (1.0 - wy) * (p0[col + 1] - p0[col]) + wy * (p1[col + 1] - p1[col]);
+        const double gv = bottom - top;
+        f(k, I, a * I - b * m_.reference(k), gu, gv, a, inv_sigma, M);
+      }
+    }
+    return true;
+  }
+
   template <class State>
   typename State::Scalar inv_exposure(const State& x) const {
     if constexpr (kEstimateExposure) {
