@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include <fire_livwo/fusion/echo_verdict_cache.hpp>
 #include <fire_livwo/io/odometry_config_io.hpp>
 
 #include "command_registry.hpp"
@@ -146,8 +147,17 @@ void write_trajectories_figure(const std::vector<std::unique_ptr<ModeRun>>& runs
 /// measurement is handed to each mode's thread; each mode writes DIR/<mode>/, then the table.
 void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSource& source,
               bool figures) {
+  // The modes' LiDAR channels filter the same scans: the echo filter runs once a scan and the
+  // others take its verdict (fusion/echo_verdict_cache.hpp; a mode with another filter
+  // configuration filters alone).
+  const LioConfig first =
+      odometry_config_for(source.calibration, o, modes.front(), source.radar_config);
+  const auto echo_verdicts =
+      std::make_shared<EchoVerdictCache>(first.lidar.echo_filter, first.lidar.noise);
   std::vector<std::unique_ptr<ModeRun>> runs;
-  for (const std::string& mode : modes) runs.push_back(std::make_unique<ModeRun>(mode, o, source));
+  for (const std::string& mode : modes) {
+    runs.push_back(std::make_unique<ModeRun>(mode, o, source, echo_verdicts));
+  }
   // Measurements per mode waiting to be processed: ≈ 14 s of the simulated mine's stream (≈ 50 MB
   // of shared scans and images), so that the producer runs on through a stretch where one mode is
   // slow instead of leaving a core idle; handed over in batches of ≈ 0.2 s
@@ -216,6 +226,9 @@ void run_many(const std::vector<std::string>& modes, const RunOptions& o, RunSou
     }
     rows.push_back(row);
   }
+  const EchoVerdictCacheStats echo = echo_verdicts->stats();
+  std::printf("\necho filter     %zu scans filtered, %zu verdicts reused by other modes\n",
+              echo.computed, echo.reused);
   const std::string table = mode_table_markdown(rows, source.description);
   std::ofstream((fs::path(o.out) / "modes.md").string()) << table;
   std::ofstream((fs::path(o.out) / "modes.csv").string()) << mode_table_csv(rows);

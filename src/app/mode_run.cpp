@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include <fire_livwo/fusion/echo_verdict_cache.hpp>
 #include <fire_livwo/fusion/frame_assembler.hpp>
 #ifdef FIRE_LIVWO_HAVE_LIV
 #include <fire_livwo/fusion/full_odometry.hpp>
@@ -169,7 +170,8 @@ std::unique_ptr<Pipeline> make_pipeline(const GroundTruth& gt, Args&&... args) {
 }  // namespace
 
 struct ModeRun::Impl {
-  Impl(const std::string& m, const RunOptions& o, const RunSource& s)
+  Impl(const std::string& m, const RunOptions& o, const RunSource& s,
+       std::shared_ptr<EchoVerdictCache> shared_echo)
       : mode(m),
         options(o),
         source(s),
@@ -178,6 +180,9 @@ struct ModeRun::Impl {
         assembler(1.0, m == "rio" ? FrameClock::kRadar : FrameClock::kLidar),
         recorder(s.truth, o.failure),
         t_start(std::chrono::steady_clock::now()) {
+    if (shared_echo && shared_echo->serves(config.lidar.echo_filter, config.lidar.noise)) {
+      config.lidar.shared_echo_verdicts = std::move(shared_echo);
+    }
     const Calibration& cal = s.calibration;
     const Pose T_I_L{cal.T_I_L.linear(), cal.T_I_L.translation()};
     const RadarMounting radar_mount{cal.T_I_R.linear(), cal.T_I_R.translation()};
@@ -220,8 +225,9 @@ struct ModeRun::Impl {
   double wall_s = 0.0;
 };
 
-ModeRun::ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source)
-    : impl_(std::make_unique<Impl>(mode, options, source)) {}
+ModeRun::ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source,
+                 std::shared_ptr<EchoVerdictCache> shared_echo_verdicts)
+    : impl_(std::make_unique<Impl>(mode, options, source, std::move(shared_echo_verdicts))) {}
 
 ModeRun::~ModeRun() = default;
 

@@ -16,6 +16,7 @@
 #include "run_source.hpp"
 
 namespace fire_livwo {
+class EchoVerdictCache;
 class VoxelMap;
 }  // namespace fire_livwo
 
@@ -28,8 +29,11 @@ using FrameHook = std::function<void(const FrameOutput&)>;
 class ModeRun {
  public:
   /// Builds the mode's odometry from the source's calibration and the options; throws
-  /// CommandError naming the option on a bad configuration.
-  ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source);
+  /// CommandError naming the option on a bad configuration. `shared_echo_verdicts`: the echo
+  /// filter's verdicts shared with the other modes on the same stream (used when it was made
+  /// for this mode's filter configuration, ignored otherwise; null filters alone).
+  ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source,
+          std::shared_ptr<EchoVerdictCache> shared_echo_verdicts = nullptr);
   ~ModeRun();
   ModeRun(const ModeRun&) = delete;
   ModeRun& operator=(const ModeRun&) = delete;

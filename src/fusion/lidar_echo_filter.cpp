@@ -18,26 +18,37 @@ LidarEchoFilter::LidarEchoFilter(const LidarEchoFilterConfig& config, const Lida
       range_var_(noise.range_sigma_m * noise.range_sigma_m),
       bearing_var_(std::pow(noise.bearing_sigma_deg * detail::kDegToRad, 2)) {}
 
-bool LidarEchoFilter::supported(const std::size_t* track, std::size_t a, std::size_t lo,
+bool LidarEchoFilter::supported(const Eigen::Vector3d* pts, std::size_t a, std::size_t lo,
                                 std::size_t hi, const Eigen::Vector3d& p, double delta,
-                                bool straddle, int need) const {
-  const std::vector<Eigen::Vector3d>& pts = *points_;
+                                bool straddle, int need) {
   const double t_min = straddle ? 0.0 : -kExtrapolation;
   const double t_max = straddle ? 1.0 : 1.0 + kExtrapolation;
+  const double delta2 = delta * delta;
+  // Pairs still to test: once the supporting ones cannot reach `need`, the answer is no (the
+  // verdict is the count's, only sooner: an echo fails its first pairs and stops there).
+  const std::size_t before = a - lo, after = hi - a;
+  std::size_t left = straddle ? before * after : (before + after) * (before + after - 1) / 2;
   int n = 0;
   for (std::size_t j = lo; j <= hi; ++j) {
     if (j == a || (straddle && j > a)) continue;
-    const Eigen::Vector3d& pj = pts[track[j]];
+    const Eigen::Vector3d& pj = pts[j];
+    const Eigen::Vector3d d = p - pj;
     for (std::size_t k = std::max(j + 1, straddle ? a + 1 : j + 1); k <= hi; ++k) {
       if (k == a) continue;
-      const Eigen::Vector3d u = pts[track[k]] - pj;
+      --left;
+      const Eigen::Vector3d u = pts[k] - pj;
       const double l2 = u.squaredNorm();
-      if (l2 < 1e-12) continue;
-      const Eigen::Vector3d d = p - pj;
-      const double t = d.dot(u) / l2;
-      if (t < t_min || t > t_max) continue;
-      // Distance to the line |d × u| / |u| < δ, squared to avoid the roots.
-      if (d.cross(u).squaredNorm() < delta * delta * l2 && ++n >= need) return true;
+      bool ok = false;
+      if (l2 >= 1e-12) {
+        const double t = d.dot(u) / l2;
+        // Distance to the line |d × u| / |u| < δ, squared to avoid the roots.
+        ok = t >= t_min && t <= t_max && d.cross(u).squaredNorm() < delta2 * l2;
+      }
+      if (ok) {
+        if (++n >= need) return true;
+      } else if (static_cast<std::size_t>(need - n) > left) {
+        return false;
+      }
     }
   }
   return false;
@@ -50,7 +61,6 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
   keep.assign(n, 1);
   skipped_ = false;
   if (!config_.enabled || n == 0 || rings.size() != n) return 0;
-  points_ = &points;
 
   // Group by ring (counting sort: stable, so each ring's points stay in acquisition order).
   const std::size_t rings_used =
@@ -101,14 +111,18 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
     // The ring's track: point indices at positions 0 .. m−1.
     const std::size_t* track = order_.data() + begin;
     const std::size_t m = end - begin;
+    // The ring's points gathered in track order (the scan interleaves the rings).
+    track_points_.resize(m);
+    for (std::size_t a = 0; a < m; ++a) track_points_[a] = points[track[a]];
+    const Eigen::Vector3d* tp = track_points_.data();
     // 1. Strict pass: straddling pairs only.
     for (std::size_t a = 0; a < m; ++a) {
-      const Eigen::Vector3d& p = points[track[a]];
+      const Eigen::Vector3d& p = tp[a];
       const double r2 = p.squaredNorm();
       if (r2 > max_r2) continue;
       const std::size_t lo = a >= w1 ? a - w1 : 0;
       const std::size_t hi = std::min(m - 1, a + w1);
-      if (!supported(track, a, lo, hi, p, tolerance(r2), true, config_.min_support)) {
+      if (!supported(tp, a, lo, hi, p, tolerance(r2), true, config_.min_support)) {
         keep[track[a]] = 0;
       }
     }
@@ -117,19 +131,19 @@ std::size_t LidarEchoFilter::apply(const std::vector<Eigen::Vector3d>& points,
     rank_.resize(m);
     for (std::size_t a = 0; a < m; ++a) {
       rank_[a] = survivors_.size();
-      if (keep[track[a]] != 0) survivors_.push_back(track[a]);
+      if (keep[track[a]] != 0) survivors_.push_back(a);
     }
     rescued_.assign(m, 0);
     for (std::size_t a = 0; a < m; ++a) {
       if (keep[track[a]] != 0) continue;
-      const Eigen::Vector3d& p = points[track[a]];
+      const Eigen::Vector3d& p = tp[a];
       window_.clear();
       const std::size_t s = rank_[a];
-      for (std::size_t j = s >= w2 ? s - w2 : 0; j < s; ++j) window_.push_back(survivors_[j]);
+      for (std::size_t j = s >= w2 ? s - w2 : 0; j < s; ++j) window_.push_back(tp[survivors_[j]]);
       const std::size_t self = window_.size();
-      window_.push_back(track[a]);
+      window_.push_back(p);
       for (std::size_t j = s; j < std::min(survivors_.size(), s + w2); ++j) {
-        window_.push_back(survivors_[j]);
+        window_.push_back(tp[survivors_[j]]);
       }
       if (supported(window_.data(), self, 0, window_.size() - 1, p, tolerance(p.squaredNorm()),
                     false, config_.rescue_min_support)) {

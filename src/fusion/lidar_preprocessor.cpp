@@ -2,9 +2,11 @@
 #include <fire_livwo/fusion/lidar_preprocessor.hpp>
 
 #include <fire_livwo/core/undistortion.hpp>
+#include <fire_livwo/fusion/echo_verdict_cache.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fire_livwo {
 
@@ -12,7 +14,36 @@ LidarPreprocessor::LidarPreprocessor(const LidarChannelConfig& config, const Pos
     : config_(config),
       T_I_L_(T_I_L),
       downsampler_(config.downsample_voxel_m),
-      echo_filter_(config.echo_filter, config.noise) {}
+      echo_filter_(config.echo_filter, config.noise) {
+  if (config_.shared_echo_verdicts &&
+      !config_.shared_echo_verdicts->serves(config_.echo_filter, config_.noise)) {
+    throw std::invalid_argument(
+        "LidarChannelConfig: shared_echo_verdicts was made for another echo_filter / noise "
+        "configuration than this channel's");
+  }
+}
+
+void LidarPreprocessor::filter_echoes(LidarPointCounts& counts) {
+  EchoVerdictCache* shared =
+      config_.echo_filter.enabled ? config_.shared_echo_verdicts.get() : nullptr;
+  if (shared == nullptr) {
+    counts.dropped_echo = echo_filter_.apply(raw_L_, rings_, echo_keep_);
+    counts.echo_filter_skipped = echo_filter_.skipped();
+    return;
+  }
+  const std::uint64_t key = EchoVerdictCache::fingerprint(raw_L_, rings_);
+  std::shared_ptr<const EchoVerdict> v = shared->find(key);
+  if (!v || v->keep.size() != raw_L_.size()) {
+    auto mine = std::make_shared<EchoVerdict>();
+    mine->echoes = echo_filter_.apply(raw_L_, rings_, mine->keep);
+    mine->skipped = echo_filter_.skipped();
+    shared->insert(key, mine);
+    v = std::move(mine);
+  }
+  echo_keep_ = v->keep;
+  counts.dropped_echo = v->echoes;
+  counts.echo_filter_skipped = v->skipped;
+}
 
 void LidarPreprocessor::filter(const LidarScan& scan, LidarPointCounts& counts) {
   raw_L_.clear();
@@ -41,8 +72,7 @@ void LidarPreprocessor::filter(const LidarScan& scan, LidarPointCounts& counts) 
     rings_.push_back(lp.ring);
     point_times_.push_back(scan.t + static_cast<double>(lp.time_offset));
   }
-  counts.dropped_echo = echo_filter_.apply(raw_L_, rings_, echo_keep_);
-  counts.echo_filter_skipped = echo_filter_.skipped();
+  filter_echoes(counts);
   if (counts.dropped_echo > 0) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < raw_L_.size(); ++i) {

@@ -52,11 +52,19 @@ SmokeEchoes LidarLinkBudget::smoke(const SmokeField& field, double s0, double ds
   const double thr = model_.detect_threshold;
   // The pulse's timing relative to the smoke is arbitrary: a random phase of the bin grid.
   double r = model_.min_range_m + bin_m_ * rng.uniform();
+  // Only the zones the beam's stretch of the path reaches into can echo: their peaks bound β
+  // more tightly than the whole field's (in clear air: 0, no bin to test). The loop then stops
+  // sooner, at bins where no draw could have reached the threshold either: the same echoes
+  // and the same random stream.
+  const double s_first = s0 + ds_per_m * r, s_last = s0 + ds_per_m * r_end;
+  const double beta_bound =
+      field.max_lidar_beta(std::min(s_first, s_last), std::max(s_first, s_last));
+  if (beta_bound <= 0.0) return out;
   for (; r < r_end; r += bin_m_) {
     const double tau = field.optical_depth(s0, ds_per_m, r, true);
     const double att = std::exp(-2.0 * tau) / (r * r);
     // No bin beyond this can reach the threshold, even with the densest smoke and a rare draw.
-    if (rho_per_beta * beta_max * att * fluctuation_cap_ < thr) break;
+    if (rho_per_beta * beta_bound * att * fluctuation_cap_ < thr) break;
     const double beta = field.lidar_beta(s0 + ds_per_m * r);
     if (beta <= 0.0) continue;
     const double xi = overlap(r);

@@ -73,6 +73,14 @@ double SmokeField::max_lidar_beta() const {
   return b;
 }
 
+double SmokeField::max_lidar_beta(double s_lo, double s_hi) const {
+  double b = uniform_beta_ * uniform_lidar_factor_;
+  for (const auto& z : zones_) {
+    if (s_hi > z.start_m && s_lo < z.end_m) b += z.lidar_beta_factor * z.beta_per_m;
+  }
+  return b;
+}
+
 double SmokeField::airlight(double s) const {
   double best = 0.0;
   double a = uniform_beta_ > 0.0 ? uniform_airlight_ : 0.0;

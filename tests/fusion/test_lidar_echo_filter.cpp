@@ -3,6 +3,7 @@
 // some beams; the truth label of every point is known.
 #include <gtest/gtest.h>
 
+#include <fire_livwo/fusion/echo_verdict_cache.hpp>
 #include <fire_livwo/fusion/lidar_echo_filter.hpp>
 #include <fire_livwo/fusion/lidar_preprocessor.hpp>
 
@@ -209,10 +210,9 @@ TEST(LidarEchoFilter, ValidateNamesTheKey) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
-TEST(LidarEchoFilter, ThePreprocessorCountsAndRemovesTheEchoes) {
-  const TruthScan s = tunnel_scan(0.4);
+LidarScan as_scan(const TruthScan& s, double t) {
   LidarScan scan;
-  scan.t = 10.0;
+  scan.t = t;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     LidarPoint p;
     p.p_L = s.points[i].cast<float>();
@@ -220,6 +220,12 @@ TEST(LidarEchoFilter, ThePreprocessorCountsAndRemovesTheEchoes) {
     p.time_offset = 1e-5f * static_cast<float>(i);
     scan.points.push_back(p);
   }
+  return scan;
+}
+
+TEST(LidarEchoFilter, ThePreprocessorCountsAndRemovesTheEchoes) {
+  const TruthScan s = tunnel_scan(0.4);
+  const LidarScan scan = as_scan(s, 10.0);
   LidarChannelConfig config;
   LidarPreprocessor pre(config, Pose{});
   LidarPointCounts counts;
@@ -235,6 +241,68 @@ TEST(LidarEchoFilter, ThePreprocessorCountsAndRemovesTheEchoes) {
   keep_all.filter(scan, all);
   EXPECT_EQ(all.dropped_echo, 0u);
   EXPECT_EQ(all.valid, counts.valid + counts.dropped_echo);
+}
+
+// Shared verdicts (`run --modes`): the second channel takes the first one's verdict, with
+// exactly the points and counts it would have computed; a scan with the same stamp and other
+// points is filtered anew.
+TEST(EchoVerdictCache, ChannelsOnOneStreamShareTheVerdictAndGetTheSamePoints) {
+  LidarChannelConfig config;
+  LidarPreprocessor alone(config, Pose{});
+  config.shared_echo_verdicts =
+      std::make_shared<EchoVerdictCache>(config.echo_filter, config.noise);
+  LidarPreprocessor a(config, Pose{}), b(config, Pose{});
+
+  const LidarScan smoky = as_scan(tunnel_scan(0.4, 500, 0.02, 7), 10.0);
+  const LidarScan other = as_scan(tunnel_scan(0.4, 500, 0.02, 8), 10.0);  // same stamp
+  for (const LidarScan* scan : {&smoky, &other}) {
+    LidarPointCounts c0, ca, cb;
+    alone.filter(*scan, c0);
+    a.filter(*scan, ca);
+    b.filter(*scan, cb);
+    ASSERT_GT(c0.dropped_echo, 100u);
+    for (const LidarPointCounts* c : {&ca, &cb}) {
+      EXPECT_EQ(c->dropped_echo, c0.dropped_echo);
+      EXPECT_EQ(c->valid, c0.valid);
+      EXPECT_EQ(c->echo_filter_skipped, c0.echo_filter_skipped);
+    }
+    EXPECT_EQ(a.valid_points_L(), alone.valid_points_L());
+    EXPECT_EQ(b.valid_points_L(), alone.valid_points_L());
+  }
+  const EchoVerdictCacheStats st = config.shared_echo_verdicts->stats();
+  EXPECT_EQ(st.computed, 2u);  // one per distinct scan
+  EXPECT_EQ(st.reused, 2u);    // b took a's verdict of each
+}
+
+TEST(EchoVerdictCache, KeepsTheLastVerdictsOnlyAndRefusesAnotherConfiguration) {
+  const TruthScan s1 = tunnel_scan(0.4, 300, 0.02, 1), s2 = tunnel_scan(0.4, 300, 0.02, 2);
+  const std::uint64_t k1 = EchoVerdictCache::fingerprint(s1.points, s1.rings);
+  const std::uint64_t k2 = EchoVerdictCache::fingerprint(s2.points, s2.rings);
+  EXPECT_NE(k1, k2);
+  std::vector<std::uint16_t> rings = s1.rings;
+  rings[17] = static_cast<std::uint16_t>(rings[17] + 1);  // one ring index differs
+  EXPECT_NE(EchoVerdictCache::fingerprint(s1.points, rings), k1);
+
+  LidarEchoFilterConfig filter;
+  const LidarNoiseModel noise;
+  EchoVerdictCache cache(filter, noise, 1);  // room for one verdict
+  cache.insert(k1, std::make_shared<EchoVerdict>());
+  ASSERT_NE(cache.find(k1), nullptr);
+  cache.insert(k2, std::make_shared<EchoVerdict>());
+  EXPECT_EQ(cache.find(k1), nullptr);  // evicted, first in first out
+  EXPECT_NE(cache.find(k2), nullptr);
+
+  EXPECT_TRUE(cache.serves(filter, noise));
+  LidarChannelConfig config;
+  config.echo_filter.tolerance_sigma = 3.0;
+  config.shared_echo_verdicts = std::make_shared<EchoVerdictCache>(filter, noise);
+  EXPECT_FALSE(config.shared_echo_verdicts->serves(config.echo_filter, config.noise));
+  try {
+    LidarPreprocessor pre(config, Pose{});
+    ADD_FAILURE() << "a cache made for another filter configuration was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("shared_echo_verdicts"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

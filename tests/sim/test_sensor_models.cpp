@@ -179,6 +179,27 @@ TEST(Smoke, OpticalDepthOfAZoneMatchesNumericIntegral) {
   EXPECT_DOUBLE_EQ(f.beta(4.0), 0.0);
 }
 
+// The interval bound the LiDAR's smoke echoes stop on: never below β anywhere in the interval,
+// 0 where no zone reaches.
+TEST(Smoke, TheIntervalBoundOfTheLidarBetaHoldsAndIsZeroInClearAir) {
+  const SmokeField f(
+      {SmokeZone{5.0, 25.0, 12.0, 0.9, 0.7, 0.6}, SmokeZone{40.0, 60.0, 50.0, 0.2, 0.7, 0.5}});
+  EXPECT_DOUBLE_EQ(f.max_lidar_beta(), 0.6 * 0.9 + 0.5 * 0.2);
+  EXPECT_DOUBLE_EQ(f.max_lidar_beta(26.0, 39.0), 0.0);  // between the zones
+  EXPECT_DOUBLE_EQ(f.max_lidar_beta(0.0, 5.0), 0.0);    // β is 0 at start_m itself
+  EXPECT_DOUBLE_EQ(f.max_lidar_beta(20.0, 30.0), 0.6 * 0.9);
+  EXPECT_DOUBLE_EQ(f.max_lidar_beta(20.0, 45.0), f.max_lidar_beta());
+  for (double lo = -5.0; lo < 70.0; lo += 0.7) {
+    for (double len : {0.0, 0.3, 4.0, 17.0}) {
+      const double bound = f.max_lidar_beta(lo, lo + len);
+      for (double s = lo; s <= lo + len; s += 0.05) {
+        ASSERT_LE(f.lidar_beta(s), bound + 1e-15)
+            << "s=" << s << " in [" << lo << ", " << lo + len << "]";
+      }
+    }
+  }
+}
+
 TEST(Radar, DopplerOfStaticPointsIsMinusUDotV) {
   Scenario sc = resolve_scenario("room");
   sc.noiseless = true;

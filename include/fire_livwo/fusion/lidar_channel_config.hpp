@@ -9,8 +9,11 @@
 #include <fire_livwo/map/point_noise.hpp>
 
 #include <cmath>
+#include <memory>
 
 namespace fire_livwo {
+
+class EchoVerdictCache;  // fusion/echo_verdict_cache.hpp
 
 /// Robust weighting and the per-frame consistency check of a channel's residuals.
 struct RobustConfig {
@@ -85,6 +88,10 @@ struct LidarChannelConfig {
   bool map_error_plane_fit = false;
   RobustConfig robust;               ///< IRLS weights and the consistency check
   DegeneracyAwareConfig degeneracy;  ///< per-direction update
+  /// Not a configuration key: echo verdicts shared with the other odometries that read the
+  /// same stream (`run --modes`, fusion/echo_verdict_cache.hpp); null filters alone. It must
+  /// have been made for `echo_filter` and `noise` (the preprocessor throws otherwise).
+  std::shared_ptr<EchoVerdictCache> shared_echo_verdicts;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {

@@ -92,24 +92,24 @@ class LidarEchoFilter {
   bool skipped() const { return skipped_; }
 
  private:
-  // Whether at least `need` pairs among `track[lo..hi]` (without position a) have p within δ
-  // of their line (stops counting there); with `straddle` only pairs j < a < k and the segment
+  // Whether at least `need` pairs among `pts[lo..hi]` (without position a) have p within δ
+  // of their line (stops once decided); with `straddle` only pairs j < a < k and the segment
   // itself, else any pair and up to 1.5 segment lengths beyond its ends.
-  bool supported(const std::size_t* track, std::size_t a, std::size_t lo, std::size_t hi,
-                 const Eigen::Vector3d& p, double delta, bool straddle, int need) const;
+  static bool supported(const Eigen::Vector3d* pts, std::size_t a, std::size_t lo, std::size_t hi,
+                        const Eigen::Vector3d& p, double delta, bool straddle, int need);
 
   LidarEchoFilterConfig config_;
-  double range_var_;    // σ_r² [m²]
-  double bearing_var_;  // σ_b² [rad²]
-  const std::vector<Eigen::Vector3d>* points_ = nullptr;
+  double range_var_;                // σ_r² [m²]
+  double bearing_var_;              // σ_b² [rad²]
   std::vector<std::size_t> order_;  // point indices grouped by ring, acquisition order within
   std::vector<std::size_t> ring_start_;
-  std::vector<std::size_t> cursor_;     // counting-sort fill positions
-  std::vector<std::size_t> survivors_;  // one ring's first-pass survivors (rescue windows)
-  std::vector<std::size_t> rank_;       // survivors before each position of the ring
-  std::vector<std::uint8_t> rescued_;   // rescue-pass verdicts of the ring
-  std::vector<std::size_t> window_;     // one rescue window
-  std::vector<double> steps_;           // squared chords between consecutive bearings
+  std::vector<std::size_t> cursor_;            // counting-sort fill positions
+  std::vector<Eigen::Vector3d> track_points_;  // one ring's points in track order
+  std::vector<std::size_t> survivors_;         // positions of the ring's first-pass survivors
+  std::vector<std::size_t> rank_;              // survivors before each position of the ring
+  std::vector<std::uint8_t> rescued_;          // rescue-pass verdicts of the ring
+  std::vector<Eigen::Vector3d> window_;        // one rescue window's points
+  std::vector<double> steps_;                  // squared chords between consecutive bearings
   bool skipped_ = false;
 };
 

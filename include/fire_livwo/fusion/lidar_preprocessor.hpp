@@ -40,6 +40,8 @@ class LidarPreprocessor {
  public:
   /// @param config  validated by the caller
   /// @param T_I_L   LiDAR extrinsic
+  /// @throws std::invalid_argument when config.shared_echo_verdicts was made for another echo
+  ///         filter configuration or noise model.
   LidarPreprocessor(const LidarChannelConfig& config, const Pose& T_I_L);
 
   /// Point filters only (before propagation; they decide whether the scan is usable).
@@ -57,6 +59,9 @@ class LidarPreprocessor {
   const std::vector<Eigen::Matrix3d>& update_covariances_I() const { return update_cov_I_; }
 
  private:
+  // The echo filter's verdict on raw_L_ into echo_keep_ (from the shared cache when there is one).
+  void filter_echoes(LidarPointCounts& counts);
+
   LidarChannelConfig config_;
   Pose T_I_L_;
   VoxelDownsampler downsampler_;

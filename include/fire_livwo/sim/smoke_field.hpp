@@ -24,6 +24,9 @@ class SmokeField {
   [[nodiscard]] double lidar_beta(double s) const;
   /// An upper bound of the near-infrared β anywhere (sum of the zones' peaks) [1/m].
   [[nodiscard]] double max_lidar_beta() const;
+  /// An upper bound of the near-infrared β over the path positions [s_lo, s_hi] (the peaks of
+  /// the zones that reach into it; 0 when none does) [1/m].
+  [[nodiscard]] double max_lidar_beta(double s_lo, double s_hi) const;
   /// Airlight A of eq. (13) at s (of the densest zone there; 0 when no smoke) [0..1].
   [[nodiscard]] double airlight(double s) const;
   /// Optical depth τ = ∫β ds' over the straight segment from s0 advancing `ds_per_m` path metres
