@@ -5,9 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <future>
 #include <limits>
-#include <utility>
 #include <variant>
 
 #include <fire_livwo/sim/camera_model.hpp>
@@ -35,12 +33,6 @@ struct Simulator::Impl {
   std::vector<ConditionSample> conditions;
   double last_mean_t = 1.0;
   double last_t = 0.0;
-  // The next camera frame, rendered on its own thread while this one simulates the other
-  // sensors up to its stamp: the camera's state (auto-exposure, path hint) depends only on its
-  // own earlier frames and each sensor draws from its own random stream, so the stream's bytes do
-  // not change. Declared last: destroyed (waited for) before what the render reads.
-  std::future<std::pair<Image, double>> camera_ahead;  // image, its mean transmittance
-  long camera_ahead_index = -1;
 
   explicit Impl(const Scenario& sc, SimulatorOptions opt)
       : scenario(sc),
@@ -75,25 +67,6 @@ struct Simulator::Impl {
   [[nodiscard]] double end_time() const {
     return std::min(trajectory.duration(), options.max_duration_s);
   }
-  /// Starts rendering the camera's next frame (index[3]) unless it is running or out of range.
-  void start_camera_ahead() {
-    if (!enabled[3] || camera_ahead.valid() || !in_range(3, index[3])) return;
-    camera_ahead_index = index[3];
-    const double t = stamp(3, index[3]);
-    camera_ahead = std::async(std::launch::async, [this, t] {
-      Image img = camera.render(trajectory.at(t));
-      return std::make_pair(std::move(img), camera.last_mean_transmittance());
-    });
-  }
-  /// The k-th camera frame: the one rendered ahead, or rendered now.
-  std::pair<Image, double> camera_frame(long k, double t) {
-    if (camera_ahead.valid() && camera_ahead_index == k) return camera_ahead.get();
-    if (camera_ahead.valid()) camera_ahead.wait();  // (never: frames are taken in order)
-    camera_ahead = {};
-    Image img = camera.render(trajectory.at(t));
-    return {std::move(img), camera.last_mean_transmittance()};
-  }
-
   /// The fault sensor j is in at time t, if any (the first listed wins).
   [[nodiscard]] const SensorFault* fault_at(std::size_t j, double t) const {
     for (const SensorFault& f : scenario.faults) {
@@ -139,7 +112,6 @@ bool Simulator::next(Measurement& m) {
 
 int Simulator::next_sensor(Measurement& m) {
   Impl& s = *impl_;
-  s.start_camera_ahead();  // the first frame (later ones start when the one before is taken)
   std::size_t best = 5;
   double best_t = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < 5; ++j) {
@@ -148,7 +120,7 @@ int Simulator::next_sensor(Measurement& m) {
     if (t < best_t) best_t = t, best = j;
   }
   if (best == 5) return -1;
-  const long k = s.index[best]++;
+  ++s.index[best];
   s.last_t = best_t;
   const Trajectory& traj = s.trajectory;
   switch (best) {
@@ -177,10 +149,8 @@ int Simulator::next_sensor(Measurement& m) {
       m = s.radar.scan(traj.at(best_t));
       break;
     case 3: {
-      auto [image, mean_t] = s.camera_frame(k, best_t);
-      m = std::move(image);
-      s.last_mean_t = mean_t;
-      s.start_camera_ahead();  // the next frame, while the other sensors catch up to it
+      m = s.camera.render(traj.at(best_t));
+      s.last_mean_t = s.camera.last_mean_transmittance();
       // A LiDAR scan stamped with this frame was emitted just before it (ties: LiDAR first):
       // its conditions row gets this frame's transmittance, not the previous frame's.
       if (!s.conditions.empty() && std::abs(s.conditions.back().t - best_t) < 1e-9) {
@@ -206,10 +176,7 @@ const World& Simulator::world() const { return impl_->world; }
 const Trajectory& Simulator::trajectory() const { return impl_->trajectory; }
 const SmokeField& Simulator::smoke() const { return impl_->smoke; }
 const std::vector<ConditionSample>& Simulator::conditions() const { return impl_->conditions; }
-std::size_t Simulator::camera_rays() const {
-  if (impl_->camera_ahead.valid()) impl_->camera_ahead.wait();  // its count is being written
-  return impl_->camera.rays_cast();
-}
+std::size_t Simulator::camera_rays() const { return impl_->camera.rays_cast(); }
 
 std::vector<ControlPoint> Simulator::control_points() const {
   std::vector<ControlPoint> out;
