@@ -4,8 +4,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <thread>
+#include <utility>
 #include <variant>
 
 #include <fire_livwo/sim/camera_model.hpp>
@@ -15,6 +20,87 @@
 #include <fire_livwo/sim/wheel_model.hpp>
 
 namespace fire_livwo {
+
+namespace {
+/// One thread that renders the camera's frames one at a time, on request.
+class CameraWorker {
+ public:
+  using Result = std::pair<Image, double>;  // image, its mean transmittance
+  CameraWorker(CameraSimulator& camera, const Trajectory& trajectory)
+      : camera_(camera), trajectory_(trajectory), thread_([this] { loop(); }) {}
+  ~CameraWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  CameraWorker(const CameraWorker&) = delete;
+  CameraWorker& operator=(const CameraWorker&) = delete;
+
+  /// Frame k at time t starts rendering (none may be pending).
+  void start(long k, double t) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      k_ = k, t_ = t, requested_ = true, done_ = false;
+    }
+    cv_.notify_all();
+  }
+  /// The frame started and not yet taken (-1: none).
+  long pending() const { return k_; }
+  /// Waits for the pending frame and hands it over (rethrows what the render threw).
+  Result take() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return done_; });
+    done_ = false;
+    k_ = -1;
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return std::move(result_);
+  }
+  /// Waits until no render runs.
+  void wait_idle() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return !requested_; });
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      cv_.wait(lock, [this] { return quit_ || requested_; });
+      if (quit_) return;
+      const double t = t_;
+      lock.unlock();
+      Result r;
+      std::exception_ptr error;
+      try {
+        r.first = camera_.render(trajectory_.at(t));
+        r.second = camera_.last_mean_transmittance();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      result_ = std::move(r);
+      error_ = error;
+      requested_ = false;
+      done_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  CameraSimulator& camera_;
+  const Trajectory& trajectory_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  long k_ = -1;  // pending frame (written by the simulator's thread only)
+  double t_ = 0.0;
+  bool requested_ = false, done_ = false, quit_ = false;
+  Result result_;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts after the members above exist
+};
+}  // namespace
 
 struct Simulator::Impl {
   Scenario scenario;
@@ -33,6 +119,11 @@ struct Simulator::Impl {
   std::vector<ConditionSample> conditions;
   double last_mean_t = 1.0;
   double last_t = 0.0;
+  // The next camera frame, rendered on a thread of its own (single-threaded) while this one
+  // simulates the other sensors up to its stamp: the camera's state (auto-exposure, path hint)
+  // depends only on its own earlier frames and each sensor draws from its own random stream, so
+  // the stream's bytes do not change. Declared last: stopped before what it reads is destroyed.
+  std::unique_ptr<CameraWorker> camera_ahead;
 
   explicit Impl(const Scenario& sc, SimulatorOptions opt)
       : scenario(sc),
@@ -67,6 +158,24 @@ struct Simulator::Impl {
   [[nodiscard]] double end_time() const {
     return std::min(trajectory.duration(), options.max_duration_s);
   }
+  /// Starts rendering the camera's next frame (index[3]) unless it is running or out of range.
+  void start_camera_ahead() {
+    if (!enabled[3] || !in_range(3, index[3])) return;
+    if (!camera_ahead) {
+      camera.set_threads(1);  // its tiles would compete with this thread and the consumers
+      camera_ahead = std::make_unique<CameraWorker>(camera, trajectory);
+    }
+    if (camera_ahead->pending() >= 0) return;
+    camera_ahead->start(index[3], stamp(3, index[3]));
+  }
+  /// The k-th camera frame: the one rendered ahead, or rendered now.
+  std::pair<Image, double> camera_frame(long k, double t) {
+    if (camera_ahead && camera_ahead->pending() == k) return camera_ahead->take();
+    if (camera_ahead) camera_ahead->wait_idle();  // (never: frames are taken in order)
+    Image img = camera.render(trajectory.at(t));
+    return {std::move(img), camera.last_mean_transmittance()};
+  }
+
   /// The fault sensor j is in at time t, if any (the first listed wins).
   [[nodiscard]] const SensorFault* fault_at(std::size_t j, double t) const {
     for (const SensorFault& f : scenario.faults) {
@@ -112,6 +221,7 @@ bool Simulator::next(Measurement& m) {
 
 int Simulator::next_sensor(Measurement& m) {
   Impl& s = *impl_;
+  s.start_camera_ahead();  // the first frame (later ones start when the one before is taken)
   std::size_t best = 5;
   double best_t = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < 5; ++j) {
@@ -120,7 +230,7 @@ int Simulator::next_sensor(Measurement& m) {
     if (t < best_t) best_t = t, best = j;
   }
   if (best == 5) return -1;
-  ++s.index[best];
+  const long k = s.index[best]++;
   s.last_t = best_t;
   const Trajectory& traj = s.trajectory;
   switch (best) {
@@ -149,8 +259,10 @@ int Simulator::next_sensor(Measurement& m) {
       m = s.radar.scan(traj.at(best_t));
       break;
     case 3: {
-      m = s.camera.render(traj.at(best_t));
-      s.last_mean_t = s.camera.last_mean_transmittance();
+      auto [image, mean_t] = s.camera_frame(k, best_t);
+      m = std::move(image);
+      s.last_mean_t = mean_t;
+      s.start_camera_ahead();  // the next frame, while the other sensors catch up to it
       // A LiDAR scan stamped with this frame was emitted just before it (ties: LiDAR first):
       // its conditions row gets this frame's transmittance, not the previous frame's.
       if (!s.conditions.empty() && std::abs(s.conditions.back().t - best_t) < 1e-9) {
@@ -176,7 +288,10 @@ const World& Simulator::world() const { return impl_->world; }
 const Trajectory& Simulator::trajectory() const { return impl_->trajectory; }
 const SmokeField& Simulator::smoke() const { return impl_->smoke; }
 const std::vector<ConditionSample>& Simulator::conditions() const { return impl_->conditions; }
-std::size_t Simulator::camera_rays() const { return impl_->camera.rays_cast(); }
+std::size_t Simulator::camera_rays() const {
+  if (impl_->camera_ahead) impl_->camera_ahead->wait_idle();  // its count is being written
+  return impl_->camera.rays_cast();
+}
 
 std::vector<ControlPoint> Simulator::control_points() const {
   std::vector<ControlPoint> out;
