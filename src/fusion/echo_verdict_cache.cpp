@@ -24,6 +24,12 @@ EchoVerdictCache::EchoVerdictCache(const LidarEchoFilterConfig& config,
                                    const LidarNoiseModel& noise, std::size_t capacity)
     : config_(config), noise_(noise), capacity_(capacity < 1 ? 1 : capacity) {}
 
+// serves() compares every member of both: a member added to either must be compared there too.
+static_assert(sizeof(void*) != 8 ||
+                  (sizeof(LidarEchoFilterConfig) == 48 && sizeof(LidarNoiseModel) == 16),
+              "LidarEchoFilterConfig or LidarNoiseModel changed: compare the new member in "
+              "EchoVerdictCache::serves(), then update the sizes here");
+
 bool EchoVerdictCache::serves(const LidarEchoFilterConfig& c, const LidarNoiseModel& n) const {
   const LidarEchoFilterConfig& a = config_;
   return a.enabled == c.enabled && a.max_range_m == c.max_range_m && a.window == c.window &&
