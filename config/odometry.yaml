@@ -418,6 +418,14 @@ odometry:
     # The visual map's pose error (about the stage prior's) enters the camera's information: it
     #   informs as a pose measurement with covariance H⁻¹ + P_m (false: exact against the map).
     map_error: true
+    # With map_error: the map's error is the pose covariance of the views the patches were warped
+    #   from; its position is inherited by the pose (P stays at least the views', grows like an
+    #   odometry's drift), its rotation independent. false: the stage prior's pose block,
+    #   independent.
+    map_error_inherited: false
+    # The rows inform roll and pitch too (false: of the rotation only the world yaw; gravity
+    #   observes the tilt, the camera only against views at the filter's own attitude).
+    inform_tilt: true
     # Squared Mahalanobis distance of the visual correction above this rejects the update (22.5:
     #   χ²₆ at 99.9 %).
     gate_chi2: 22.5

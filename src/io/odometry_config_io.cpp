@@ -572,6 +572,17 @@ void visit_camera(V& v, CameraChannelConfig& c) {
             "The visual map's pose error (about the stage prior's) enters the camera's "
             "information: it informs as a pose measurement with covariance H⁻¹ + P_m (false: "
             "exact against the map)."});
+    v.flag("map_error_inherited", c.map_error_inherited,
+           {"",
+            "With map_error: the map's error is the pose covariance of the views the patches "
+            "were warped from; its position is inherited by the pose (P stays at least the "
+            "views', grows like an odometry's drift), its rotation independent. false: the "
+            "stage prior's pose block, independent."});
+    v.flag("inform_tilt", c.inform_tilt,
+           {"",
+            "The rows inform roll and pitch too (false: of the rotation only the world yaw; "
+            "gravity observes the tilt, the camera only against views at the filter's own "
+            "attitude)."});
     v.number("gate_chi2", c.gate_chi2, above(0.0),
              {"",
               "Squared Mahalanobis distance of the visual correction above this rejects the "

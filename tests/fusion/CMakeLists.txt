@@ -34,6 +34,7 @@ if(TARGET fire_livwo::vision AND TARGET fire_livwo::detect_visual)
   endif()
 endif()
 fire_livwo_add_test(test_plane_fit_error SOURCES test_plane_fit_error.cpp LIBS fire_livwo::fusion)
+fire_livwo_add_test(test_map_error_model SOURCES test_map_error_model.cpp LIBS fire_livwo::fusion)
 
 # The `fire_livwo run` command end to end on the clip (one mode, and several fanned out from one
 # stream), and a mode that does not exist.

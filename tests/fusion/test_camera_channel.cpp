@@ -139,7 +139,8 @@ struct Fixture {
     rig.intrinsics = camera.intrinsics();
     rig.T_I_C = camera_extrinsic();
     config.map.grid_cell_px = 24;
-    config.map_error = false;  // the map is built at the true pose: exact (the one test below on)
+    config.inform_tilt = true;  // the camera alone: no gravity here to observe the tilt
+    config.map_error = false;   // the map is built at the true pose: exact (the one test below on)
     points_G = corridor.points(0.08);
     std::vector<fl::MapPoint> mp;
     for (const Vec3d& p : points_G) {
@@ -181,7 +182,10 @@ struct Fixture {
   }
 
   // prepare() + insert() of a first image at T1: the visual map's first points.
-  void seed(fl::CameraChannel<fl::LivState>& ch, double exposure_s = 0.01) {
+  // `P_view`: the seeding pose's covariance (the views' error of camera.map_error_inherited).
+  void seed(fl::CameraChannel<fl::LivState>& ch, double exposure_s = 0.01,
+            const Eigen::Matrix<double, 6, 6>& P_view = Eigen::Matrix<double, 6, 6>::Identity() *
+                                                        1e-6) {
     const fl::LivState x1 = state_at(T1);
     const fl::Frame f1 = frame(T1, 1.0, {image_at(T1, 1.0, 1.0, exposure_s)});
     const fl::PoseTrack tr = track_at(x1, 1.0);
@@ -189,7 +193,7 @@ struct Fixture {
     ctx.frame = &f1, ctx.track = &tr, ctx.x = &x1, ctx.map = &map;
     fl::ChannelReport rep;
     ASSERT_TRUE(ch.prepare(ctx, rep)) << rep.reason;
-    ch.insert(map, x1, Eigen::Matrix<double, 6, 6>::Identity() * 1e-6);
+    ch.insert(map, x1, P_view);
   }
 };
 
@@ -334,6 +338,9 @@ TEST(VisualMap, ReferenceIsTheObservationAgreeingWithTheOthers) {
 TEST(CameraChannel, RecoversPerturbedPoseAndExposureFromTheSecondImage) {
   Fixture fx;
   fx.config.use_recorded_exposure = false;  // τ from the patches alone
+  // ... which a per-patch gain nuisance would mostly absorb (a common gain of all patches is
+  // τ): this test measures eq. (11)'s τ, so without it (measured with σ_γ 0.2: τ 1.225).
+  fx.config.patch_gain_sigma = 0.0;
   fl::CameraChannel<fl::LivState> ch(fx.config, fx.rig);
   ch.set_weight(1.0);
   fx.seed(ch, 0.0);
@@ -376,6 +383,7 @@ TEST(CameraChannel, WithTheMapErrorItInformsNoMoreThanTheMapAllows) {
   // image's pose is partial; the exact channel moves nearly all the way.
   Fixture fx;
   fx.config.use_recorded_exposure = false;
+  fx.config.map_error_inherited = false;  // P_m = the prior's pose block (the next test: views')
   const fl::Pose T2 = yawed(0.07, Vec3d(0.35, 0.05, 1.25));
   const auto P = prior_covariance(0.3);
   Outcome out[2];
@@ -409,8 +417,74 @@ TEST(CameraChannel, WithTheMapErrorItInformsNoMoreThanTheMapAllows) {
   }
 }
 
+TEST(CameraChannel, WithTheInheritedMapErrorThePositionStaysAsUncertainAsTheViews) {
+  // camera.map_error_inherited (with update_covariance): the map points' views were taken with
+  // a position σ of 1 cm, the prior has 3 cm. The image measures what grew since
+  // (P_δ = P − P_view): the posterior moves most of the way to the image's pose, its position σ
+  // falls from the prior's towards the views' but never below them; the exact channel
+  // (map_error off) falls far below.
+  Fixture fx;
+  fx.config.use_recorded_exposure = false;
+  fx.config.map_error_inherited = true;
+  fx.config.update_covariance = true;
+  const fl::Pose T2 = yawed(0.07, Vec3d(0.35, 0.05, 1.25));
+  const auto P = prior_covariance(0.3);
+  Eigen::Matrix<double, 6, 6> P_view = Eigen::Matrix<double, 6, 6>::Zero();
+  P_view.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() * 1e-8;
+  P_view.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * 1e-4;
+  Outcome out[2];
+  for (int with : {0, 1}) {
+    fx.config.map_error = with == 1;
+    fl::CameraChannel<fl::LivState> ch(fx.config, fx.rig);
+    ch.set_weight(1.0);
+    fx.seed(ch, 0.0, P_view);
+    const fl::Frame f2 = fx.frame(T2, 2.0, {fx.image_at(T2, 0.8, 2.0, 0.0)});
+    out[with] = update_once(fx, ch, f2, perturbed(T2, 1.0), P);
+    ASSERT_TRUE(out[with].update.updated) << out[with].report.reason;
+  }
+  constexpr int p0 = fl::LivState::offset<fl::nav::p_G_I>();
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(out[1].P(p0 + a, p0 + a), 1e-4 * (1.0 - 1e-6)) << "axis " << a;
+    EXPECT_LT(out[1].P(p0 + a, p0 + a), 0.5 * P(p0 + a, p0 + a)) << "axis " << a;
+    EXPECT_LT(out[0].P(p0 + a, p0 + a), 0.25e-4) << "axis " << a;  // exact: far below the views'
+  }
+  const Vec3d p_prior = perturbed(T2, 1.0).get<fl::nav::p_G_I>();
+  const double off = (p_prior - T2.p).norm();
+  EXPECT_LT((out[1].x.get<fl::nav::p_G_I>() - T2.p).norm(), 0.3 * off);
+}
+
+TEST(CameraChannel, WithoutTiltTheRowsInformOnlyYawAndPosition) {
+  // camera.inform_tilt false (the odometry's default, where gravity observes the tilt): the
+  // update's rotation information lies along the world yaw only, so the prior's roll and pitch
+  // error stays, while the yaw is corrected.
+  Fixture fx;
+  fx.config.use_recorded_exposure = false;
+  fx.config.inform_tilt = false;
+  fl::CameraChannel<fl::LivState> ch(fx.config, fx.rig);
+  ch.set_weight(1.0);
+  fx.seed(ch, 0.0);
+  const fl::Pose T2 = yawed(0.07, Vec3d(0.35, 0.05, 1.25));
+  const fl::Frame f2 = fx.frame(T2, 2.0, {fx.image_at(T2, 0.8, 2.0, 0.0)});
+  const fl::LivState prior = perturbed(T2, 1.0);
+  const Outcome o = update_once(fx, ch, f2, prior, prior_covariance(0.3));
+  ASSERT_TRUE(o.update.updated) << o.report.reason;
+  constexpr int r0 = fl::LivState::offset<fl::nav::R_G_I>();
+  const Eigen::Matrix3d H_rr = o.update.information.block<3, 3>(r0, r0);
+  const Vec3d u = prior.get<fl::nav::R_G_I>().transpose() * Vec3d::UnitZ();
+  const Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity() - u * u.transpose();
+  EXPECT_LT((tilt * H_rr * tilt).norm(), 1e-9 * H_rr.norm());
+  EXPECT_GT(u.dot(H_rr * u), 1e4);  // the yaw is informed (1/rad²)
+  // Roll and pitch as the prior had them (in G), the yaw error smaller than the prior's.
+  const Vec3d e_prior = fl::so3::Log(fl::Mat3d(prior.get<fl::nav::R_G_I>() * T2.R.transpose()));
+  const Vec3d e_post = fl::so3::Log(fl::Mat3d(o.x.get<fl::nav::R_G_I>() * T2.R.transpose()));
+  EXPECT_NEAR(e_post.x(), e_prior.x(), 2e-4);
+  EXPECT_NEAR(e_post.y(), e_prior.y(), 2e-4);
+  EXPECT_LT(std::abs(e_post.z()), 0.5 * std::abs(e_prior.z()));
+}
+
 TEST(CameraChannel, RecordedExposureIsTheExposurePrior) {
   Fixture fx;
+  fx.config.patch_gain_sigma = 0.0;  // τ from the record and the patches (see the test above)
   fl::CameraChannel<fl::LivState> ch(fx.config, fx.rig);
   ch.set_weight(1.0);
   fx.seed(ch, 0.010);

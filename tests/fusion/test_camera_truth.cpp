@@ -27,7 +27,8 @@ namespace {
 
 // Diagnostic overrides (for experiments, never set in CI): FIRE_LIVWO_CAMERA_TRUTH_SCENARIO (a
 // scenario file), _SIGMA_P / _SIGMA_R (the prior's σ, m / rad), _SIGMA_U (patch_position_sigma_px),
-// _SIGMA_GREY (the second test's σ_grey).
+// _SIGMA_GAIN (patch_gain_sigma), _SIGMA_OFFSET (patch_offset_sigma_grey), _SIGMA_GREY (the second
+// test's σ_grey).
 double env_or(const char* key, double fallback) {
   const char* v = std::getenv(key);
   return v != nullptr ? std::atof(v) : fallback;
@@ -52,6 +53,9 @@ TEST(CameraTruth, PreAlignmentAtTheTruthIsUnbiased) {
   CameraChannelConfig cc;
   cc.patch_position_sigma_px =
       env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_U", cc.patch_position_sigma_px);
+  cc.patch_gain_sigma = env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_GAIN", cc.patch_gain_sigma);
+  cc.patch_offset_sigma_grey =
+      env_or("FIRE_LIVWO_CAMERA_TRUTH_SIGMA_OFFSET", cc.patch_offset_sigma_grey);
   CameraChannel<LivState> camera(cc, rig);
   camera.set_weight(1.0);
   VoxelMap map(config.map);

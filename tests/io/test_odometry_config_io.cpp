@@ -134,6 +134,25 @@ TEST(OdometryConfigFile, ShippedFileChangesNothingOnTheDefaults) {
   EXPECT_FALSE(set.empty());
 }
 
+// The shipped camera variant (docs/vision.md) sets what it says and nothing else.
+TEST(OdometryConfigFile, ClearCorridorCameraVariantSetsItsKeys) {
+  const OdometryFileConfig loaded =
+      load_odometry_config(kSource + "/config/camera_clear_corridor.yaml");
+  EXPECT_TRUE(loaded.camera.update_covariance);
+  EXPECT_TRUE(loaded.camera.map_error);
+  EXPECT_TRUE(loaded.camera.map_error_inherited);
+  EXPECT_FALSE(loaded.camera.inform_tilt);
+  EXPECT_EQ(loaded.camera.patch_gain_sigma, 0.2);
+  EXPECT_EQ(loaded.camera.patch_offset_sigma_grey, 5.0);
+  OdometryFileConfig expected;
+  expected.camera.update_covariance = true;
+  expected.camera.map_error_inherited = true;
+  expected.camera.inform_tilt = false;
+  expected.camera.patch_gain_sigma = 0.2;
+  expected.camera.patch_offset_sigma_grey = 5.0;
+  EXPECT_EQ(plain(loaded), plain(expected));
+}
+
 TEST(OdometryConfigFile, ShippedFileListsExactlyTheWritersKeys) {
   std::set<std::string> shipped, written;
   leaf_paths(YAML::LoadFile(kShipped), "", shipped);

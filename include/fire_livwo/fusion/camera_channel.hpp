@@ -39,6 +39,7 @@
 #include <fire_livwo/detect/visual_degeneracy.hpp>
 #include <fire_livwo/fusion/camera_channel_config.hpp>
 #include <fire_livwo/fusion/channel.hpp>
+#include <fire_livwo/fusion/map_error_model.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
 #include <fire_livwo/map/detail/voxel_table.hpp>
 #include <fire_livwo/map/voxel_key.hpp>
@@ -215,8 +216,16 @@ class CameraChannel {
       return;
     }
     P_inv_ = ldlt.solve(MatK::Identity());
+    rows_projector_.setIdentity();
+    if (!config_.inform_tilt) {  // CameraChannelConfig::inform_tilt: only the world yaw
+      const Vec3d u = x.template get<nav::R_G_I>().transpose() * Vec3d::UnitZ();
+      rows_projector_.template topLeftCorner<3, 3>() = u * u.transpose();
+    }
     P_map_.setZero();
-    if (config_.map_error) {
+    inherited_ready_ = false;
+    if (config_.map_error && config_.map_error_inherited) {
+      prepare_inherited_map_error(x, P_m);
+    } else if (config_.map_error) {
       P_map_.template topLeftCorner<6, 6>() = P_m.template topLeftCorner<6, 6>();
     }
     x_star_ = x;
@@ -271,7 +280,14 @@ class CameraChannel {
     }
     if (n == 0) return;
     H *= weight_, g *= weight_, cost *= weight_;
-    with_map_error(H, g);
+    H = (rows_projector_ * H * rows_projector_).eval();
+    g = (rows_projector_ * g).eval();
+    if (inherited_ready_) {
+      marginalise_independent_map_error<K>(P_view_rotation_, H, g);
+      inherited_.apply(local_minus(x, x_hat_), H, g);
+    } else {
+      with_map_error(H, g);
+    }
     add_exposure_prior(x, H, g, cost);
     acc.template add_information<Components>(H, g, cost, n, n * kPatchArea);
     used_ = true;
@@ -307,9 +323,10 @@ class CameraChannel {
 
   /// After a usable update (and at the map's first frame): observations of the points used and
   /// new points in the empty cells, at the posterior. Returns 0 (no geometric points).
-  std::size_t insert(VoxelMap& map, const State& x, const Matrix6& /*P_pose*/) {
+  std::size_t insert(VoxelMap& map, const State& x, const Matrix6& P_pose) {
     if (!have_image_) return 0;
     const Eigen::Isometry3d T_G_C = camera_pose(x);
+    const Matrix6 C_view = view_covariance(x, T_G_C, P_pose);
     const double tau = current_tau(x);
     const Eigen::Isometry3d T_C_G = T_G_C.inverse();
     std::vector<bool> occupied(static_cast<std::size_t>(vmap_.cells()), false);
@@ -329,7 +346,7 @@ class CameraChannel {
       if (!camera_.in_image(uv, kPatchHalfExtent, 0)) continue;
       p->last_used = frame_id_;
       ++p->times_used;
-      vmap_.observe(*p, pyramid_, config_.levels, uv, T_G_C, tau, frame_id_);
+      vmap_.observe(*p, pyramid_, config_.levels, uv, T_G_C, tau, frame_id_, C_view);
     }
     // Candidates at the posterior: P^map_L (and P^map_R) on planes, those inside the image (the
     // others cannot become patches). The depth image is prepare()'s: the camera's pose in the
@@ -340,7 +357,7 @@ class CameraChannel {
       candidates_.push_back(VisualCandidate{T_G_Ie * scan_Ie_[i], scan_source_[i]});
     }
     vmap_.add_points(map, candidates_, occupied, pyramid_, config_.levels, T_G_C, tau, frame_id_,
-                     &depth_, config_.screen);
+                     &depth_, config_.screen, C_view);
     colour(T_G_Ie, T_G_C);
     return 0;
   }
@@ -535,6 +552,8 @@ class CameraChannel {
     for (std::vector<Factor>& f : factors_) f.clear();
     factor_of_.assign(selected_.size(), -1);
     const double tau_fixed = std::isfinite(tau_rec_) ? tau_rec_ : 1.0;
+    view_cov_G_.setZero();
+    views_ = 0;
     for (std::size_t i = 0; i < selected_.size(); ++i) {
       const VisualPoint& p = *selected_[i].point;
       last_refs_.push_back(selected_[i].ref);
@@ -560,8 +579,52 @@ class CameraChannel {
         if (l == 0) factor_of_[i] = static_cast<int>(factors_[0].size());
         factors_[static_cast<std::size_t>(l)].push_back(std::move(f));
       }
+      if (factor_of_[i] >= 0) {
+        view_cov_G_ += view_error_at_body(ref, T_G_Ie.translation());
+        ++views_;
+      }
     }
     alive_.assign(factors_[0].size(), true);
+  }
+
+  // The pose covariance of the view a patch was warped from, (δφ, δc) at its camera centre c
+  // (VisualObservation::pose_covariance), as the rigid error it puts on the map seen from the
+  // body at t: a map point x moves by δφ × (x − c) + δc = δφ × (x − t) + δt with
+  // δt = δc − [t − c]× δφ. Returns Cov(δφ, δt) (G).
+  static Matrix6 view_error_at_body(const VisualObservation& view, const Vec3d& t) {
+    Matrix6 T = Matrix6::Identity();
+    T.template bottomLeftCorner<3, 3>() = -so3::hat(Vec3d(t - view.p_G_C));
+    return T * view.pose_covariance * T.transpose();
+  }
+
+  // The camera pose's covariance as VisualObservation::pose_covariance wants it, from the
+  // filter's body pose block P_pose over (δθ, δp): δφ = R δθ, δc = δp + δφ × (c − t).
+  static Matrix6 view_covariance(const State& x, const Eigen::Isometry3d& T_G_C,
+                                 const Matrix6& P_pose) {
+    const Mat3d& R = x.template get<nav::R_G_I>();
+    const Vec3d lever = T_G_C.translation() - x.template get<nav::p_G_I>();
+    Matrix6 T = Matrix6::Zero();
+    T.template topLeftCorner<3, 3>() = R;
+    T.template bottomLeftCorner<3, 3>() = -so3::hat(lever) * R;
+    T.template bottomRightCorner<3, 3>().setIdentity();
+    const Matrix6 C = T * P_pose * T.transpose();
+    return 0.5 * (C + C.transpose());
+  }
+
+  // CameraChannelConfig::map_error_inherited: the views' mean error at the body, in the filter's
+  // (δθ = Rᵀ δφ, δp); its position part inherited against the stage prior P_m (marginal over the
+  // camera's components), its rotation part independent.
+  void prepare_inherited_map_error(const State& x, const MatK& P_m) {
+    if (views_ == 0) return;
+    Matrix6 T = Matrix6::Identity();
+    T.template topLeftCorner<3, 3>() = x.template get<nav::R_G_I>().transpose();
+    Matrix6 C = T * (view_cov_G_ / static_cast<double>(views_)) * T.transpose();
+    C = 0.5 * (C + C.transpose()).eval();
+    P_view_rotation_.setZero();
+    P_view_rotation_.template topLeftCorner<3, 3>() = C.template topLeftCorner<3, 3>();
+    MatK P_inherited = MatK::Zero();
+    P_inherited.template block<3, 3>(3, 3) = C.template bottomRightCorner<3, 3>();
+    inherited_ready_ = inherited_.prepare(P_m, P_inherited);
   }
 
   // One Gauss–Newton step of the MAP problem on level l at x*, with the prior (x̂, P_m).
@@ -584,8 +647,8 @@ class CameraChannel {
       ++n;
     }
     if (n < config_.min_patches) return false;
-    H += weight_ * Hm;
-    g += weight_ * gm;
+    H += weight_ * (rows_projector_ * Hm * rows_projector_);
+    g += weight_ * (rows_projector_ * gm);
     add_exposure_prior(x_star_, H, g, cost);
     const Eigen::LDLT<MatK> ldlt(H);
     const VecK step = -ldlt.solve(g);
@@ -743,6 +806,12 @@ class CameraChannel {
   std::vector<bool> alive_;     // level-0 factor not an outlier
   State x_hat_, x_star_;
   MatK P_map_ = MatK::Zero();  // the visual map's pose error P_m over (δθ, δp), τ none
+  Matrix6 view_cov_G_ = Matrix6::Zero();    // Σ of the used views' errors at the body (G)
+  std::size_t views_ = 0;                   // ... how many
+  MatK P_view_rotation_ = MatK::Zero();     // their mean's rotation part (independent)
+  InheritedMapError<K> inherited_;          // their mean's position part (inherited)
+  bool inherited_ready_ = false;            // this image's rows go through inherited_
+  MatK rows_projector_ = MatK::Identity();  // the rows' subspace (CameraChannelConfig::inform_tilt)
   MatK P_inv_ = MatK::Identity();
   double chi2_ = 0.0;
   double noise_scale_ = 1.0;  // σ² inflation from the residuals at x* (≥ 1)

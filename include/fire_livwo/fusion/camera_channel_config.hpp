@@ -23,8 +23,12 @@ struct CameraChannelConfig {
   /// Photometric noise σ of a patch pixel [grey levels] (FAST-LIVO2: σ² = 100).
   double sigma_grey = 10.0;
   /// Nuisances of a patch, marginalised (vision/patch_information.hpp); 0 leaves one out, all 0
-  /// (the default) treats the 64 pixels as independent (FAST-LIVO2). Off by default: on the
-  /// simulator they did not make the camera safe (docs/vision.md, measured on `smoke`).
+  /// (the default) treats the 64 pixels as independent (FAST-LIVO2). The gain matters under the
+  /// robot's own lamps: a wall point brightens as the robot approaches it, and read as motion
+  /// that biased the camera's forward position by −5.7 mm a frame at the truth (rms 19 mm; with
+  /// σ_γ 0.2 −0.4 mm, rms 5.6 mm; test_camera_truth on textured_corridor). Off by default: on
+  /// the `mine` they did not help (docs/vision.md); config/camera_clear_corridor.yaml
+  /// turns them on.
   /// σ of a position error common to the patch's pixels [level-0 px] (the map point's depth and
   /// plane, the affine warp, blur): a patch informs at most as an image point with this σ.
   double patch_position_sigma_px = 0.0;
@@ -38,12 +42,13 @@ struct CameraChannelConfig {
   /// Map points used per image at most (the grid already bounds them; FAST-LIVO2: ≈ 400).
   int max_patches = 400;
   /// The visual update moves the state; true also lets its information shrink the covariance.
-  /// Off by default: the patches re-observe the same map points frame after frame and their
-  /// information is overconfident (docs/vision.md: at the truth the gate refuses half of the
-  /// images), and a covariance sharpened by it left the next frames' LiDAR update too little say —
-  /// even a weak camera (σ_grey 1000) made LIO diverge on `smoke` without smoke. Off, the
-  /// covariance stays the stage's prior, the LiDAR and velocity posterior (conservative when the
-  /// camera is right).
+  /// Off by default: against a map taken as exact or as an error independent of the prior
+  /// (map_error_inherited false) the patches re-observe the same map points frame after frame,
+  /// and a covariance sharpened by them left the next frames' LiDAR update too little say
+  /// (docs/vision.md). With map_error_inherited P cannot fall below the views' own covariance,
+  /// and on a clear, geometrically weak corridor that made LIV beat LIO; in the `mine`'s smoke
+  /// it did not (docs/vision.md, "The lamps and the inherited map error"). false: the
+  /// covariance stays the stage's prior, the LiDAR and velocity posterior.
   bool update_covariance = false;
   /// The visual map's pose error enters the camera's information: the map points were placed at
   /// earlier posteriors, so the photometric rows measure the pose relative to a map about as
@@ -52,6 +57,20 @@ struct CameraChannelConfig {
   /// allows — the LiDAR channel's inherited map error likewise (lidar_channel.hpp). Off, the rows
   /// are exact against the map.
   bool map_error = true;
+  /// With map_error: the map's error is the pose covariance each view the patches were warped
+  /// from was taken with (VisualObservation::pose_covariance), moved to the current body; its
+  /// position is inherited by the pose (the rows measure what grew since those views: P stays at
+  /// least that view's and grows like an odometry's drift; fusion/map_error_model.hpp), its
+  /// rotation independent — the LiDAR channel's model. Meant with update_covariance. false (the
+  /// default): P_m is the stage prior's pose block, independent (Woodbury: H⁻¹ + P_m).
+  bool map_error_inherited = false;
+  /// The rows inform the tilt (roll and pitch) too (the default). false: their rotation columns
+  /// keep only the world-yaw direction u = R_G_Iᵀ e_z (J_θ ← J_θ u uᵀ): the camera measures the
+  /// attitude against views taken at the filter's own earlier attitude, and gravity observes the
+  /// tilt absolutely. With update_covariance and the inherited map error, the camera's tilt
+  /// information, counted every frame, pinned the tilt 4–6 mrad off within a second of the start
+  /// (σ 1 mrad) on textured_corridor, and the gravity leak g·δφ then drove the velocity.
+  bool inform_tilt = true;
   /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
   /// prior pose covariance above this rejects the whole visual update (22.5: χ²₆ at 99.9 %).
   double gate_chi2 = 22.5;

@@ -16,6 +16,7 @@
 #include <fire_livwo/fusion/channel.hpp>
 #include <fire_livwo/fusion/degeneracy_projection.hpp>
 #include <fire_livwo/fusion/lidar_preprocessor.hpp>
+#include <fire_livwo/fusion/map_error_model.hpp>
 #include <fire_livwo/fusion/plane_fit_error.hpp>
 #include <fire_livwo/fusion/point_plane_rows.hpp>
 #include <fire_livwo/fusion/stage_timer.hpp>
@@ -265,14 +266,9 @@ class LidarChannel {
     }
   }
 
-  // All rows share an error e ~ N(0, P_e) independent of the pose prior: marginalising it
-  // replaces R by R + J P_e Jᵀ, i.e. (Woodbury) H ← (I + H P_e)⁻¹ H, g ← (I + H P_e)⁻¹ g — the scan
-  // pins the pose to the map, never below P_e.
+  // All rows share an error e ~ N(0, P_e) independent of the pose prior (map_error_model.hpp).
   static void marginalise_independent(const Matrix6& P_e, Matrix6& H, Vector6& g) {
-    const Eigen::PartialPivLU<Matrix6> lu(Matrix6::Identity() + H * P_e);
-    H = lu.solve(H);
-    H = 0.5 * (H + H.transpose()).eval();
-    g = lu.solve(g);
+    marginalise_independent_map_error<6>(P_e, H, g);
   }
 
   // A covariance over the filter's (δθ, δp) in (δφ = R δθ in G, δp).
@@ -292,15 +288,10 @@ class LidarChannel {
   }
 
   // The map's POSITION (and, with map_error_inherit_heading, HEADING) errors are inherited
-  // (map_error_correlated): this filter built
-  // the map from earlier poses, whose position and yaw errors the current one still carries —
-  // nothing in LIO observes them absolutely. That error is e = e_m + δ, e_m ~ N(0, P_m) the
-  // map's, δ what accumulated since (P_δ = P − P_m), and a scan measures δ only: δ's posterior is
-  // A = (P_δ⁻¹ + Λ)⁻¹ and the pose's P_t = P_m + A, so the position σ never falls below the map's
-  // and grows like an odometry's. In the filter's information form that is a pose-block
-  // measurement with Λ_eff = P_t⁻¹ − P⁻¹ and, at the prior x̂, g_eff = P_t⁻¹ A g (its step
-  // −P_t g_eff is δ's, −A g); across iterations g_eff(x) = g_eff(x̂) + Λ_eff d with d = x ⊟ x̂ and
-  // g(x̂) = g(x) − Λ d.
+  // (map_error_correlated; the inherited model of map_error_model.hpp): this filter built the map
+  // from earlier poses, whose position and yaw errors the current one still carries — nothing in
+  // LIO observes them absolutely — so the position σ never falls below the map's and grows like
+  // an odometry's.
   // The TILT part of the map error (rotation about the horizontal axes of G) stays independent
   // (marginalise_independent): gravity does observe roll and pitch, so the attitude may become
   // more certain than the map it was matched to, and an inherited model would then leave the tilt
@@ -309,9 +300,6 @@ class LidarChannel {
   void prepare_map_relative() {
     map_relative_ = false;
     if (!config_.map_error_common || !config_.map_error_correlated) return;
-    const Eigen::LDLT<Matrix6> ldlt(P_gate_);
-    if (ldlt.info() != Eigen::Success || !(P_gate_.diagonal().minCoeff() > 0.0)) return;
-    P_prior_inv_ = ldlt.solve(Matrix6::Identity());
     // Split the map's error (G) into position [+ heading] (inherited) and the rest of the
     // rotation (independent).
     Matrix6 Pi_h = Matrix6::Identity(), Pi_t = Matrix6::Zero();
@@ -319,36 +307,15 @@ class LidarChannel {
     const Mat3d Z = config_.map_error_inherit_heading ? Mat3d(z * z.transpose()) : Mat3d::Zero();
     Pi_h.template topLeftCorner<3, 3>() = Z;
     Pi_t.template topLeftCorner<3, 3>() = Mat3d::Identity() - Z;
-    P_inherited_ = to_body(R_prior_, Pi_h * map_cov_G_ * Pi_h);
     P_tilt_ = to_body(R_prior_, Pi_t * map_cov_G_ * Pi_t);
-    // P_δ = P − P_m clamped to PSD: P_m is a mean over planes built at different times.
-    const Eigen::SelfAdjointEigenSolver<Matrix6> es(P_gate_ - P_inherited_);
-    if (es.info() != Eigen::Success) return;
-    P_delta_ = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
-               es.eigenvectors().transpose();
-    map_relative_ = P_prior_inv_.allFinite() && P_delta_.allFinite();
+    map_relative_ = inherited_.prepare(P_gate_, to_body(R_prior_, Pi_h * map_cov_G_ * Pi_h));
   }
 
   void map_relative_position(const Mat3d& R, const Vec3d& t, Matrix6& H, Vector6& g) const {
     Vector6 d;
     d.template head<3>() = so3::Log(Mat3d(R_prior_.transpose() * R));
     d.template tail<3>() = t - t_prior_;
-    const Vector6 g0 = g - H * d;  // the gradient at the prior (linear model)
-    Matrix6 A = (Matrix6::Identity() + P_delta_ * H).partialPivLu().solve(P_delta_);
-    A = 0.5 * (A + A.transpose()).eval();
-    const Matrix6 P_t = P_inherited_ + A;
-    const Eigen::LDLT<Matrix6> lt(P_t);
-    if (lt.info() != Eigen::Success) {
-      H.setZero();
-      g.setZero();
-      return;
-    }
-    const Matrix6 P_t_inv = lt.solve(Matrix6::Identity());
-    const Eigen::SelfAdjointEigenSolver<Matrix6> es(0.5 * (P_t_inv + P_t_inv.transpose()) -
-                                                    P_prior_inv_);
-    H = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
-        es.eigenvectors().transpose();
-    g = P_t_inv * (A * g0) + H * d;
+    inherited_.apply(d, H, g);
   }
 
   // The rigid error (δφ, δq) of the plane of `a` (δq at its centre c) as seen from the body at t:
@@ -404,11 +371,9 @@ class LidarChannel {
   Matrix6 P_gate_ = Matrix6::Zero();   // the prior pose covariance of the frame
   Mat3d R_prior_ = Mat3d::Identity();  // the prior pose
   Vec3d t_prior_ = Vec3d::Zero();
-  Matrix6 P_prior_inv_ = Matrix6::Zero();  // map-relative position (map_error_correlated)
-  Matrix6 P_inherited_ = Matrix6::Zero();  // position [+ heading] part of P_m (body coordinates)
-  Matrix6 P_tilt_ = Matrix6::Zero();       // rotation part of P_m not inherited
-  Matrix6 map_cov_G_ = Matrix6::Zero();    // P_m over (δφ in G, δp)
-  Matrix6 P_delta_ = Matrix6::Zero();
+  InheritedMapError<6> inherited_;       // position [+ heading] part of P_m (map_error_correlated)
+  Matrix6 P_tilt_ = Matrix6::Zero();     // rotation part of P_m not inherited
+  Matrix6 map_cov_G_ = Matrix6::Zero();  // P_m over (δφ in G, δp)
   bool map_relative_ = false;
   PointPlaneAssociationOptions options_;
   std::vector<Association> assoc_;

@@ -41,6 +41,10 @@ struct VisualObservation {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();         ///< level-0 pixel of the point there
   std::uint64_t frame = 0;                              ///< image counter of the channel
   int levels = 0;                                       ///< levels stored (≤ kVisualMaxLevels)
+  /// Covariance of that frame's camera pose estimate as (δφ, δc): the attitude error in G [rad]
+  /// and the camera centre's error [m], in the order (δφ, δc). What a later image aligned to this
+  /// view inherits (the patch was cut where that pose put the point); zero when not known.
+  Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   /// Level-l pixel (col, row) of window pixel (0, 0), per level.
   std::array<Eigen::Vector2i, kVisualMaxLevels> origin{};
   /// levels × kVisualWindowSize² grey levels, row-major per level.

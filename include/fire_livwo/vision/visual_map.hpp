@@ -139,11 +139,14 @@ inline double shi_tomasi_score(const GreyImageView& img, const Vec2d& uv) {
 
 /// An observation of a point at level-0 pixel uv in `pyramid` (levels 0..levels−1): the windows
 /// around round(uv / 2^l), NaN outside the image.
-inline VisualObservation make_observation(const ImagePyramid& pyramid, int levels, const Vec2d& uv,
-                                          const Eigen::Isometry3d& T_G_C, double inv_exposure,
-                                          std::uint64_t frame) {
+/// `pose_covariance` is VisualObservation::pose_covariance (zero: not known).
+inline VisualObservation make_observation(
+    const ImagePyramid& pyramid, int levels, const Vec2d& uv, const Eigen::Isometry3d& T_G_C,
+    double inv_exposure, std::uint64_t frame,
+    const Eigen::Matrix<double, 6, 6>& pose_covariance = Eigen::Matrix<double, 6, 6>::Zero()) {
   constexpr int W = kVisualWindowSize;
   VisualObservation o;
+  o.pose_covariance = pose_covariance;
   o.R_G_C = T_G_C.linear();
   o.p_G_C = T_G_C.translation();
   o.inv_exposure = inv_exposure;
@@ -320,8 +323,11 @@ class VisualMap {
   /// Adds an observation of `p` seen at level-0 pixel uv from T_G_C when the camera moved or
   /// turned enough since its last one (see the file comment); re-chooses the reference and
   /// converges the point at max_observations. Returns true when an observation was added.
-  bool observe(VisualPoint& p, const ImagePyramid& pyramid, int levels, const Vec2d& uv,
-               const Eigen::Isometry3d& T_G_C, double inv_exposure, std::uint64_t frame) {
+  /// `pose_covariance`: the camera pose's (VisualObservation::pose_covariance).
+  bool observe(
+      VisualPoint& p, const ImagePyramid& pyramid, int levels, const Vec2d& uv,
+      const Eigen::Isometry3d& T_G_C, double inv_exposure, std::uint64_t frame,
+      const Eigen::Matrix<double, 6, 6>& pose_covariance = Eigen::Matrix<double, 6, 6>::Zero()) {
     if (p.observations.empty()) return false;
     const VisualObservation& last = p.observations.back();
     const Vec3d c = T_G_C.translation();
@@ -329,7 +335,8 @@ class VisualMap {
     const double cos_turn = (p.p_G - c).normalized().dot((p.p_G - last.p_G_C).normalized());
     const double min_cos = std::cos(config_.new_observation_angle_deg * M_PI / 180.0);
     if (moved < config_.new_observation_distance_m && cos_turn > min_cos) return false;
-    p.observations.push_back(make_observation(pyramid, levels, uv, T_G_C, inv_exposure, frame));
+    p.observations.push_back(
+        make_observation(pyramid, levels, uv, T_G_C, inv_exposure, frame, pose_covariance));
     ++stats_.observations_added;
     if (static_cast<int>(p.observations.size()) > config_.max_observations) {
       // Full: the oldest observation that is not the reference goes (a sliding window of views).
@@ -362,11 +369,12 @@ class VisualMap {
   /// camera pose T_G_C; occlusion against `depth` when given. Per cell the candidates are tried
   /// in decreasing Shi–Tomasi score until one lies on a map plane (find_plane, 3 tries): the
   /// plane look-up, the costly part, runs for a few candidates per cell only. Returns the number
-  /// added.
-  std::size_t add_points(VoxelMap& map, const std::vector<VisualCandidate>& candidates,
-                         std::vector<bool> occupied, const ImagePyramid& pyramid, int levels,
-                         const Eigen::Isometry3d& T_G_C, double inv_exposure, std::uint64_t frame,
-                         const GreyImage* depth, const PatchScreenOptions& screen) {
+  /// added. `pose_covariance`: the camera pose's (VisualObservation::pose_covariance).
+  std::size_t add_points(
+      VoxelMap& map, const std::vector<VisualCandidate>& candidates, std::vector<bool> occupied,
+      const ImagePyramid& pyramid, int levels, const Eigen::Isometry3d& T_G_C, double inv_exposure,
+      std::uint64_t frame, const GreyImage* depth, const PatchScreenOptions& screen,
+      const Eigen::Matrix<double, 6, 6>& pose_covariance = Eigen::Matrix<double, 6, 6>::Zero()) {
     if (pyramid.num_levels() < 1) return 0;
     occupied.resize(static_cast<std::size_t>(cells()), false);
     struct Scored {
@@ -426,8 +434,8 @@ class VisualMap {
         p.p_G = c.p_G;
         p.source = c.source;
         p.id = ++next_id_;
-        p.observations.push_back(
-            make_observation(pyramid, levels, scored[j].uv, T_G_C, inv_exposure, frame));
+        p.observations.push_back(make_observation(pyramid, levels, scored[j].uv, T_G_C,
+                                                  inv_exposure, frame, pose_covariance));
         p.converged = config_.max_observations <= 1;
         slot->points.push_back(std::move(p));
         ++added;
