@@ -423,9 +423,9 @@ odometry:
     #   odometry's drift), its rotation independent. false: the stage prior's pose block,
     #   independent.
     map_error_inherited: false
-    # The rows inform roll and pitch too (false, the default: of the rotation only the world yaw;
-    #   gravity observes the tilt, the camera only against views at the filter's own attitude).
-    inform_tilt: false
+    # The rows inform roll and pitch too (false: of the rotation only the world yaw; gravity
+    #   observes the tilt, the camera only against views at the filter's own attitude).
+    inform_tilt: true
     # Squared Mahalanobis distance of the visual correction above this rejects the update (22.5:
     #   χ²₆ at 99.9 %).
     gate_chi2: 22.5

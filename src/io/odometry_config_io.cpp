@@ -580,9 +580,9 @@ void visit_camera(V& v, CameraChannelConfig& c) {
             "stage prior's pose block, independent."});
     v.flag("inform_tilt", c.inform_tilt,
            {"",
-            "The rows inform roll and pitch too (false, the default: of the rotation only the "
-            "world yaw; gravity observes the tilt, the camera only against views at the "
-            "filter's own attitude)."});
+            "The rows inform roll and pitch too (false: of the rotation only the world yaw; "
+            "gravity observes the tilt, the camera only against views at the filter's own "
+            "attitude)."});
     v.number("gate_chi2", c.gate_chi2, above(0.0),
              {"",
               "Squared Mahalanobis distance of the visual correction above this rejects the "

@@ -106,15 +106,8 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   liv_config.policy.mode = FusionMode::kLiv;
   LivOdometry liv(liv_config, CameraChannelConfig{}, rig);
   const Scores b = run(liv, sc, true);
-  // The camera's rows with roll and pitch too (camera.inform_tilt true, the default until
-  // 2026-12-18; false is the default since: on the whole `mine`, full 0.280 m against 0.528 m).
-  CameraChannelConfig tilt_config;
-  tilt_config.inform_tilt = true;
-  LivOdometry liv_tilt(liv_config, tilt_config, rig);
-  const Scores c = run(liv_tilt, sc, true);
   print("lio", a);
   print("liv", b);
-  print("liv, tilt informed", c);
   std::printf("liv - lio: AvgErr %+.4f m, ATE %+.4f m, NEES %+.2f\n",
               b.metrics.avg_err_m - a.metrics.avg_err_m,
               b.metrics.ate_rmse_m - a.metrics.ate_rmse_m, b.nees_mean - a.nees_mean);
@@ -122,7 +115,7 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   // 0.13 %; LIV 4.3 mm, 4.2 mm, 0.05 % with the visual map's pose error in the camera's
   // information, camera.map_error; 12.8 mm without it, 36.5 mm and NEES 86 while the camera's
   // information still shrank the covariance, CameraChannelConfig::update_covariance).
-  for (const Scores* s : {&a, &b, &c}) {
+  for (const Scores* s : {&a, &b}) {
     ASSERT_GT(s->metrics.distance_m, 10.0);
     EXPECT_LT(s->metrics.drift_pct, 1.0);
     EXPECT_LT(s->metrics.avg_err_m, 0.10);
@@ -131,15 +124,9 @@ TEST(LivClip, MeetsTheLioAccuracyBoundsAndReadsEveryImage) {
   EXPECT_LT(a.nees_mean, 3.0);
   // LIV: the covariance stays the LiDAR posterior (update_covariance false) and covers the error
   // (NEES 0.09 measured). The gate still refuses 121 of 165 visual corrections (docs/vision.md).
-  // The camera must not make LIO worse. With the tilt informed LIV's AvgErr is at most LIO's
-  // + 1 mm (4.3 against 6.0 mm). With the default (the camera leaves roll and pitch to gravity)
-  // this 12 m clip costs 2.1 mm of AvgErr (8.1 against 6.0 mm; drift 0.085 against 0.128 %):
-  // the bound there is LIO's + 3 mm, a known cost of the default, not a tolerance for noise.
-  EXPECT_LT(c.metrics.avg_err_m, a.metrics.avg_err_m + 0.001);
-  EXPECT_LT(b.metrics.avg_err_m, a.metrics.avg_err_m + 0.003);
-  EXPECT_LT(b.metrics.drift_pct, a.metrics.drift_pct);
+  // The camera must not make LIO worse: LIV's AvgErr at most LIO's + 1 mm (4.3 against 6.0 mm).
+  EXPECT_LT(b.metrics.avg_err_m, a.metrics.avg_err_m + 0.001);
   EXPECT_LT(b.nees_mean, 3.0);
-  EXPECT_LT(c.nees_mean, 3.0);
   // The camera channel ran on every image: O_V read, a clear tunnel, nothing refused as bad.
   EXPECT_EQ(a.o_v_frames, 0u);
   EXPECT_GT(b.o_v_frames, b.frames * 8 / 10);

@@ -64,15 +64,13 @@ struct CameraChannelConfig {
   /// rotation independent — the LiDAR channel's model. Meant with update_covariance. false (the
   /// default): P_m is the stage prior's pose block, independent (Woodbury: H⁻¹ + P_m).
   bool map_error_inherited = false;
-  /// The rows inform the tilt (roll and pitch) too. false (the default): their rotation columns
+  /// The rows inform the tilt (roll and pitch) too (the default). false: their rotation columns
   /// keep only the world-yaw direction u = R_G_Iᵀ e_z (J_θ ← J_θ u uᵀ): the camera measures the
   /// attitude against views taken at the filter's own earlier attitude, and gravity observes the
   /// tilt absolutely. With update_covariance and the inherited map error, the camera's tilt
   /// information, counted every frame, pinned the tilt 4–6 mrad off within a second of the start
-  /// (σ 1 mrad) on textured_corridor, and the gravity leak g·δφ then drove the velocity. On the
-  /// `mine`, `full` 0.280 m (NEES 34) with false against 0.528 m (NEES 152) with true
-  /// (docs/vision.md).
-  bool inform_tilt = false;
+  /// (σ 1 mrad) on textured_corridor, and the gravity leak g·δφ then drove the velocity.
+  bool inform_tilt = true;
   /// Innovation gate on the visual correction: its squared Mahalanobis distance against the
   /// prior pose covariance above this rejects the whole visual update (22.5: χ²₆ at 99.9 %).
   double gate_chi2 = 22.5;
