@@ -369,11 +369,11 @@ odometry:
     enter_frames: 3
     # [frames] Consecutive frames back past the hysteresis band to clear it.
     leave_frames: 10
-    # Camera weight while D_V = 1 (LIVR, LIVRW).
-    camera_weight_degraded: 0.3
+    # Camera weight while D_V = 1 (LIVR, LIVRW; 0: no visual update in the smoke).
+    camera_weight_degraded: 0.0
     # full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and reported, the mode follows
-    #   D_G only; on the simulated mine LIVR in the smoke cost accuracy, docs/lio.md).
-    switch_on_visual: false
+    #   D_G only and the camera stays on in the smoke).
+    switch_on_visual: true
   # Tracking health: tracking / degraded / lost, recovery.
   tracking:
     # [frames] Frames without a usable update before lost.

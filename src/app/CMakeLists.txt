@@ -11,7 +11,7 @@ find_package(Threads REQUIRED)
 # library of its own so that the ROS node (src/ros) runs the same compiled pipeline. Internal:
 # not installed.
 add_library(fire_livwo_run STATIC run_source.cpp run_report.cpp run_options.cpp mode_run.cpp
-            frame_output.cpp)
+            frame_output.cpp switch_score.cpp)
 # The run report's PNG figures (run_figures.hpp) need OpenCV's core, imgproc and imgcodecs.
 if(FIRE_LIVWO_HAVE_OPENCV)
   target_sources(fire_livwo_run PRIVATE run_figures.cpp)

@@ -15,10 +15,12 @@
 #include <fire_livwo/fusion/liw_odometry.hpp>
 #include <fire_livwo/fusion/radar_odometry.hpp>
 #include <fire_livwo/io/bag_io.hpp>
+#include <fire_livwo/io/csv_io.hpp>
 #include <fire_livwo/io/tum_io.hpp>
 #include <fire_livwo/map/pcd_io.hpp>
 
 #include "command_registry.hpp"
+#include "switch_score.hpp"
 
 namespace fire_livwo {
 class ColourMap;
@@ -298,8 +300,18 @@ void ModeRun::write_outputs(const fs::path& dir) const {
 #endif
   r.recorder.write_frames_csv((dir / "frames.csv").string());
   const VoxelMapStats ms = r.pipeline->map().stats();
+  const std::optional<BoundaryScore> vb = visual_boundaries();
   r.recorder.write_summary_json((dir / "summary.json").string(), r.mode, r.source.description,
-                                r.wall_s, ms.root_voxels, ms.planes, ms.points);
+                                r.wall_s, ms.root_voxels, ms.planes, ms.points,
+                                vb ? boundary_score_json(*vb) : "");
+  if (r.source.simulated() && !r.source.conditions().empty()) {
+    write_conditions((dir / "conditions.csv").string(), r.source.conditions());
+  }
+}
+
+std::optional<BoundaryScore> ModeRun::visual_boundaries() const {
+  const Impl& r = *impl_;
+  return visual_boundary_score(figure_run(), r.source.conditions(), r.config.policy.o_v_threshold);
 }
 
 FigureRun ModeRun::figure_run() const {
@@ -328,6 +340,9 @@ void ModeRun::print(const fs::path& dir) const {
   const Impl& r = *impl_;
   r.recorder.print(r.mode, r.source.description, dir.string(), r.source.simulated(), r.wall_s);
   r.pipeline->print_channels(r.mode, r.source);
+  if (const std::optional<BoundaryScore> vb = visual_boundaries()) {
+    std::printf("D_V vs truth    %s\n", boundary_score_line(*vb).c_str());
+  }
 }
 
 }  // namespace fire_livwo::app

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fire_livwo/sensors/measurement.hpp>
@@ -14,6 +15,7 @@
 #include "run_options.hpp"
 #include "run_report.hpp"
 #include "run_source.hpp"
+#include "switch_score.hpp"
 
 namespace fire_livwo {
 class EchoVerdictCache;
@@ -55,6 +57,9 @@ class ModeRun {
   void write_figures(const std::filesystem::path& dir) const;
   /// The run as the figures see it (for the trajectories.png of `--modes`).
   FigureRun figure_run() const;
+  /// D_V's intervals against the simulator's true transmittance (switch_score.hpp); empty
+  /// without conditions or without images.
+  std::optional<BoundaryScore> visual_boundaries() const;
   /// The figures and the channels' counts on stdout.
   void print(const std::filesystem::path& dir) const;
   /// The recorder (frames so far; scores after finish()).

@@ -100,10 +100,13 @@ double RunSource::progress(double data_t) const {
 }
 
 namespace {
-/// Ground truth beside a bag (ground_truth.tum, control_points.csv), when there.
-void read_truth_beside(const fs::path& bag_path, RunSource& src) {
+/// Ground truth beside a bag (ground_truth.tum, control_points.csv, conditions.csv), when there.
+void read_truth_beside(const fs::path& bag_path, RunSource& src,
+                       std::vector<ConditionSample>& conditions) {
   const fs::path gt_file = bag_path.parent_path() / "ground_truth.tum";
   const fs::path cp_file = bag_path.parent_path() / "control_points.csv";
+  const fs::path cond_file = bag_path.parent_path() / "conditions.csv";
+  if (fs::is_regular_file(cond_file)) conditions = read_conditions(cond_file.string());
   if (fs::is_regular_file(gt_file)) {
     src.truth.poses = read_tum(gt_file.string());
     if (fs::is_regular_file(cp_file)) {
@@ -180,7 +183,7 @@ void RunSource::open_preset(RunSource& src, const std::string& bag, const std::s
     }
   }
   src.description = "bag " + bag_path.string() + " (preset " + preset + ")";
-  read_truth_beside(bag_path, src);
+  read_truth_beside(bag_path, src, src.conditions_);
 }
 
 RunSource RunSource::open(const std::string& scenario, const std::string& bag,
@@ -257,7 +260,7 @@ RunSource RunSource::open(const std::string& scenario, const std::string& bag,
     src.calibration = load_calibration(calib_path.string());
     src.bag_ = std::make_unique<BagReader>(bag_path.string());
     src.description = "bag " + bag_path.string();
-    read_truth_beside(bag_path, src);
+    read_truth_beside(bag_path, src, src.conditions_);
   }
   src.truth.finish();
   return src;

@@ -14,6 +14,7 @@
 #include <fire_livwo/io/radar_config_io.hpp>
 #include <fire_livwo/io/sensor_bag_reader.hpp>
 #include <fire_livwo/sensors/calibration.hpp>
+#include <fire_livwo/sensors/conditions.hpp>
 #include <fire_livwo/sensors/measurement.hpp>
 #include <fire_livwo/sim/simulator.hpp>
 
@@ -71,6 +72,11 @@ class RunSource {
   double progress(double data_t) const;
   /// True for an in-process simulation.
   bool simulated() const { return sim_ != nullptr; }
+  /// The ground truth of the conditions (smoke, transmittance, slip per LiDAR scan): the
+  /// simulation's so far, or conditions.csv beside a simulator's bag; empty otherwise.
+  const std::vector<ConditionSample>& conditions() const {
+    return sim_ ? sim_->conditions() : conditions_;
+  }
 
   std::string description;  ///< "scenario mine" or "bag FILE"
   Calibration calibration;  ///< sensor calibration
@@ -108,6 +114,7 @@ class RunSource {
                            const std::string& calib_option);
   std::size_t radar_rejected_ = 0;
   std::string radar_problem_;
+  std::vector<ConditionSample> conditions_;  // beside a bag
 };
 
 }  // namespace fire_livwo::app

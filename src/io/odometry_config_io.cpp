@@ -477,13 +477,13 @@ void visit_config(V& v, OdometryFileConfig& f) {
                 {"frames", "Consecutive frames beyond the threshold to set a flag."});
       v.integer("leave_frames", p.leave_frames, int_at_least(1),
                 {"frames", "Consecutive frames back past the hysteresis band to clear it."});
-      v.number("camera_weight_degraded", p.camera_weight_degraded, closed(0.0, 1.0),
-               {"", "Camera weight while D_V = 1 (LIVR, LIVRW)."});
+      v.number(
+          "camera_weight_degraded", p.camera_weight_degraded, closed(0.0, 1.0),
+          {"", "Camera weight while D_V = 1 (LIVR, LIVRW; 0: no visual update in the smoke)."});
       v.flag("switch_on_visual", p.switch_on_visual,
              {"",
               "full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and "
-              "reported, the mode follows D_G only; on the simulated mine LIVR in the smoke "
-              "cost accuracy, docs/lio.md)."});
+              "reported, the mode follows D_G only and the camera stays on in the smoke)."});
     });
 
     v.section("tracking", "Tracking health: tracking / degraded / lost, recovery.", [&] {

@@ -1,1 +1,2 @@
-fire_livwo_add_test(test_eval SOURCES test_odometry_metrics.cpp LIBS fire_livwo::eval)
+fire_livwo_add_test(test_eval SOURCES test_odometry_metrics.cpp test_boundary_score.cpp
+                    LIBS fire_livwo::eval)

@@ -80,6 +80,12 @@ if(TARGET fire_livwo_cli AND TARGET fire_livwo::sim)
                      -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/liv_tunnel.yaml
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_full_clip
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_full.cmake)
+    # The visual switch against the truth: D_V within ±3 m of the smoke's true boundaries.
+    add_test(NAME fire_livwo_run_switch_clip
+             COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:fire_livwo_cli>
+                     -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/smoke_switch.yaml
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_switch_clip
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_switch.cmake)
   else()
     set(available_modes "full, lio, livw, livr, rio")
   endif()

@@ -36,6 +36,8 @@ ModePolicyConfig immediate_adaptive(bool switch_on_visual) {
 }
 
 TEST(ModePolicy, AdaptiveFollowsThePaper) {
+  EXPECT_TRUE(ModePolicyConfig{}.switch_on_visual);           // the default
+  EXPECT_EQ(ModePolicyConfig{}.camera_weight_degraded, 0.0);  // "disable visual updates"
   ModePolicy p(immediate_adaptive(true));
   ObservabilityReadings r;
   r.o_g_threshold = 40.0;
@@ -55,7 +57,6 @@ TEST(ModePolicy, AdaptiveFollowsThePaper) {
 }
 
 TEST(ModePolicy, WithoutVisualSwitchingDvIsReportedButTheModeFollowsDgOnly) {
-  EXPECT_FALSE(ModePolicyConfig{}.switch_on_visual);  // the default
   ModePolicy p(immediate_adaptive(false));
   ObservabilityReadings r;
   r.o_g_threshold = 40.0;

@@ -4,8 +4,9 @@
 /// numbers, not measurements, and is tested alone.
 ///
 ///   nominal                 LIV   (LiDAR + camera)
-///   D_V = 1                 LIVR  (radar geometry and Doppler on, camera down-weighted; only
-///                                  with switch_on_visual, off by default)
+///   D_V = 1                 LIVR  (radar geometry and Doppler on, the camera at
+///                                  camera_weight_degraded: off by default, "disable visual
+///                                  updates" of §V-C-1)
 ///   D_G = 1                 LIVW  (wheel on)
 ///   D_V = 1 and D_G = 1     LIVRW
 /// Fixed modes (ablations, the paper's Table II rows) ignore the detectors: `lio`, `liv`/`base`,
@@ -88,12 +89,14 @@ struct ModePolicyConfig {
   double hysteresis = 0.2;
   int enter_frames = 3;   ///< consecutive frames beyond the threshold to set a flag
   int leave_frames = 10;  ///< consecutive frames back past the hysteresis band to clear it
-  double camera_weight_degraded = 0.3;  ///< camera weight while D_V = 1 (LIVR, LIVRW)
-  /// `full`: D_V = 1 switches to LIVR / LIVRW. False: D_V is computed and reported, the mode
-  /// follows D_G only (LIV / LIVW). Off by default: on the simulated mine LIVR in Tunnel1's smoke
-  /// cost accuracy (AvgErr 2.04 m with it, 0.89 m without; docs/lio.md), the lamp-lit camera
-  /// still helping there while the radar channels let the heading drift.
-  bool switch_on_visual = false;
+  /// Camera weight while D_V = 1 (LIVR, LIVRW; the fixed `livr` / `livrw` rows too). 0 by default:
+  /// the paper's "disable visual updates" (§V-C-1). On the simulated `mine` (docs/lio.md) a camera
+  /// kept at 0.3 in Tunnel1's smoke turned the heading by 50 mrad with a σ of 0.4 mrad in `livrw`;
+  /// at 0 `full` reaches AvgErr 0.438 m against 0.528 m without visual switching.
+  double camera_weight_degraded = 0.0;
+  /// `full`: D_V = 1 switches to LIVR / LIVRW (the paper). False: D_V is computed and reported, the
+  /// mode follows D_G only (LIV / LIVW) — the camera stays on in the smoke.
+  bool switch_on_visual = true;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
