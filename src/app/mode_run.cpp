@@ -311,7 +311,8 @@ void ModeRun::write_outputs(const fs::path& dir) const {
 
 std::optional<BoundaryScore> ModeRun::visual_boundaries() const {
   const Impl& r = *impl_;
-  return visual_boundary_score(figure_run(), r.source.conditions(), r.config.policy.o_v_threshold);
+  return visual_boundary_score(figure_run(), r.source.conditions(), r.config.policy.o_v_threshold,
+                               r.config.policy.hysteresis);
 }
 
 FigureRun ModeRun::figure_run() const {

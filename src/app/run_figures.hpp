@@ -37,7 +37,7 @@ struct FigureFrame {
   double o_g_threshold = std::numeric_limits<double>::quiet_NaN();  ///< its threshold
   double o_v = std::numeric_limits<double>::quiet_NaN();  ///< O_V (eq. 17), NaN without an image
   int d_g = 0;                                            ///< D_G after hysteresis
-  int d_v = 0;                                            ///< D_V
+  int d_v = 0;  ///< D_V after the policy's hysteresis (as d_g)
 };
 
 /// One run of one mode, as the figures see it.

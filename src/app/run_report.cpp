@@ -143,6 +143,7 @@ void RunRecorder::record(const OdometryFrameResult<State>& r) {
     row.o_g_threshold = r.geometric.threshold;
   }
   row.d_g = r.decision.geometric_degenerate ? 1 : 0;
+  row.d_v_policy = r.decision.visual_degenerate ? 1 : 0;
   const ChannelReport& lidar = r.channel(ChannelKind::kLidar);
   row.dropped = lidar.dropped_directions;
   row.weak = lidar.weakest_direction;
@@ -419,7 +420,7 @@ FigureRun RunRecorder::figure_run(const std::string& mode, const std::string& so
     f.o_g_threshold = r.o_g_threshold;
     f.o_v = r.o_v;
     f.d_g = r.d_g;
-    f.d_v = r.d_v;
+    f.d_v = r.d_v_policy;
     run.frames.push_back(std::move(f));
   }
   return run;

@@ -81,8 +81,9 @@ struct FrameRow {
   // Camera channel (NaN / 0 without one).
   double o_v = std::numeric_limits<double>::quiet_NaN();  ///< O_V of the frame's image (eq. 15)
   int d_v = 0;                                            ///< D_V (eq. 17)
-  int camera_used = 0;                                    ///< the visual update entered
-  int camera_patches = 0;                                 ///< level-0 patches in it
+  int d_v_policy = 0;      ///< D_V after the policy's hysteresis (what `full` switches on)
+  int camera_used = 0;     ///< the visual update entered
+  int camera_patches = 0;  ///< level-0 patches in it
   LioStageTimes timing;
 };
 

@@ -28,7 +28,8 @@ std::string intervals_json(const std::vector<PathInterval>& v) {
 
 std::optional<BoundaryScore> visual_boundary_score(const FigureRun& run,
                                                    const std::vector<ConditionSample>& truth,
-                                                   double o_v_threshold, double tolerance_m) {
+                                                   double o_v_threshold, double hysteresis,
+                                                   double tolerance_m) {
   std::vector<double> s_det;
   std::vector<bool> d_v;
   bool any_image = false;
@@ -39,12 +40,17 @@ std::optional<BoundaryScore> visual_boundary_score(const FigureRun& run,
   }
   if (truth.empty() || !any_image || run.frames.empty()) return std::nullopt;
   const double t0 = run.frames.front().t, t1 = run.frames.back().t;
+  // The truth through the policy's band: degraded below the threshold, clear again above
+  // threshold·(1 + hysteresis) — the same rule as D_V's, without the frame counts.
   std::vector<double> s_true;
   std::vector<bool> degraded;
+  bool on = false;
   for (const ConditionSample& c : truth) {
     if (c.t < t0 || c.t > t1) continue;
+    const double t = c.camera_mean_transmittance;
+    on = on ? !(t > o_v_threshold * (1.0 + hysteresis)) : t < o_v_threshold;
     s_true.push_back(c.s);
-    degraded.push_back(c.camera_mean_transmittance < o_v_threshold);
+    degraded.push_back(on);
   }
   if (s_true.empty()) return std::nullopt;
   return score_boundaries(flagged_intervals(s_true, degraded), flagged_intervals(s_det, d_v),
