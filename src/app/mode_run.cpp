@@ -225,6 +225,7 @@ struct ModeRun::Impl {
   bool stopped = false;  // failed, and not continuing after the failure
   std::chrono::steady_clock::time_point t_start;
   double wall_s = 0.0;
+  std::optional<BoundaryScore> visual_boundaries;  // after finish(): D_V against the truth
 };
 
 ModeRun::ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source,
@@ -286,6 +287,8 @@ void ModeRun::finish() {
                        std::to_string(r.config.initializer.window_samples) + " samples)");
   }
   r.recorder.evaluate();
+  r.visual_boundaries = visual_boundary_score(
+      figure_run(), source.conditions(), r.config.policy.o_v_threshold, r.config.policy.hysteresis);
 }
 
 void ModeRun::write_outputs(const fs::path& dir) const {
@@ -300,7 +303,7 @@ void ModeRun::write_outputs(const fs::path& dir) const {
 #endif
   r.recorder.write_frames_csv((dir / "frames.csv").string());
   const VoxelMapStats ms = r.pipeline->map().stats();
-  const std::optional<BoundaryScore> vb = visual_boundaries();
+  const std::optional<BoundaryScore>& vb = r.visual_boundaries;
   r.recorder.write_summary_json((dir / "summary.json").string(), r.mode, r.source.description,
                                 r.wall_s, ms.root_voxels, ms.planes, ms.points,
                                 vb ? boundary_score_json(*vb) : "");
@@ -309,10 +312,8 @@ void ModeRun::write_outputs(const fs::path& dir) const {
   }
 }
 
-std::optional<BoundaryScore> ModeRun::visual_boundaries() const {
-  const Impl& r = *impl_;
-  return visual_boundary_score(figure_run(), r.source.conditions(), r.config.policy.o_v_threshold,
-                               r.config.policy.hysteresis);
+const std::optional<BoundaryScore>& ModeRun::visual_boundaries() const {
+  return impl_->visual_boundaries;
 }
 
 FigureRun ModeRun::figure_run() const {
@@ -341,8 +342,8 @@ void ModeRun::print(const fs::path& dir) const {
   const Impl& r = *impl_;
   r.recorder.print(r.mode, r.source.description, dir.string(), r.source.simulated(), r.wall_s);
   r.pipeline->print_channels(r.mode, r.source);
-  if (const std::optional<BoundaryScore> vb = visual_boundaries()) {
-    std::printf("D_V vs truth    %s\n", boundary_score_line(*vb).c_str());
+  if (r.visual_boundaries) {
+    std::printf("D_V vs truth    %s\n", boundary_score_line(*r.visual_boundaries).c_str());
   }
 }
 

@@ -57,9 +57,9 @@ class ModeRun {
   void write_figures(const std::filesystem::path& dir) const;
   /// The run as the figures see it (for the trajectories.png of `--modes`).
   FigureRun figure_run() const;
-  /// D_V's intervals against the simulator's true transmittance (switch_score.hpp); empty
-  /// without conditions or without images.
-  std::optional<BoundaryScore> visual_boundaries() const;
+  /// D_V's intervals against the simulator's true transmittance (switch_score.hpp), scored by
+  /// finish(); empty before, without conditions or without images.
+  const std::optional<BoundaryScore>& visual_boundaries() const;
   /// The figures and the channels' counts on stdout.
   void print(const std::filesystem::path& dir) const;
   /// The recorder (frames so far; scores after finish()).

@@ -4,20 +4,16 @@
 #include <cstdio>
 #include <sstream>
 
+#include <fire_livwo/eval/metrics_json.hpp>
+
 namespace fire_livwo::app {
 namespace {
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
 std::string intervals_json(const std::vector<PathInterval>& v) {
   std::ostringstream js;
   js << "[";
   for (std::size_t i = 0; i < v.size(); ++i) {
-    js << (i ? ", " : "") << "{\"s_start\": " << num(v[i].s_start)
-       << ", \"s_end\": " << num(v[i].s_end)
+    js << (i ? ", " : "") << "{\"s_start\": " << json_number(v[i].s_start)
+       << ", \"s_end\": " << json_number(v[i].s_end)
        << ", \"open_start\": " << (v[i].open_start ? "true" : "false")
        << ", \"open_end\": " << (v[i].open_end ? "true" : "false") << "}";
   }
@@ -59,7 +55,7 @@ std::optional<BoundaryScore> visual_boundary_score(const FigureRun& run,
 
 std::string boundary_score_json(const BoundaryScore& score) {
   std::ostringstream js;
-  js << "{\"tolerance_m\": " << num(score.tolerance_m) << ", \"within\": " << score.within
+  js << "{\"tolerance_m\": " << json_number(score.tolerance_m) << ", \"within\": " << score.within
      << ", \"boundaries_total\": " << score.boundaries.size()
      << ", \"spurious\": " << score.spurious << ", \"met\": " << (score.met() ? "true" : "false")
      << ", \"truth\": " << intervals_json(score.truth)
@@ -67,9 +63,10 @@ std::string boundary_score_json(const BoundaryScore& score) {
   for (std::size_t i = 0; i < score.boundaries.size(); ++i) {
     const BoundaryOffset& b = score.boundaries[i];
     js << (i ? ", " : "") << "{\"kind\": \"" << (b.enter ? "enter" : "leave")
-       << "\", \"s_true\": " << num(b.s_true) << ", \"s_detected\": " << num(b.s_detected)
-       << ", \"offset_m\": " << num(b.offset_m) << ", \"within\": " << (b.within ? "true" : "false")
-       << "}";
+       << "\", \"s_true\": " << json_number(b.s_true)
+       << ", \"s_detected\": " << json_number(b.s_detected)
+       << ", \"offset_m\": " << json_number(b.offset_m)
+       << ", \"within\": " << (b.within ? "true" : "false") << "}";
   }
   js << "]}";
   return js.str();
