@@ -374,6 +374,9 @@ odometry:
     # full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and reported, the mode follows
     #   D_G only and the camera stays on in the smoke).
     switch_on_visual: true
+    # full: radar points and Doppler on in every mode (false: only in LIVR / LIVRW, while D_V = 1,
+    #   as the paper).
+    radar_always: true
   # Tracking health: tracking / degraded / lost, recovery.
   tracking:
     # [frames] Frames without a usable update before lost.

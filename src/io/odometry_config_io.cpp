@@ -484,6 +484,10 @@ void visit_config(V& v, OdometryFileConfig& f) {
              {"",
               "full: D_V = 1 switches to LIVR / LIVRW (false: D_V is computed and "
               "reported, the mode follows D_G only and the camera stays on in the smoke)."});
+      v.flag("radar_always", p.radar_always,
+             {"",
+              "full: radar points and Doppler on in every mode (false: only in LIVR / LIVRW, "
+              "while D_V = 1, as the paper)."});
     });
 
     v.section("tracking", "Tracking health: tracking / degraded / lost, recovery.", [&] {

@@ -2,8 +2,10 @@
 # stream with IMU, LiDAR, radar, wheel and camera, fanned out to the adaptive `full` and to `all`,
 # every channel always on). Checks: the run succeeds and both modes complete; `all` used every
 # channel (frames with Doppler, radar matches, a wheel twist and camera patches); `full` only ever
-# ran the paper's modes (base = LIV, livr, livw, livrw), and no frame of it used a channel its
-# mode switches off (the Doppler outside livr/livrw, the wheel outside livw/livrw).
+# ran the paper's modes (base = LIV, livr, livw, livrw), kept the radar on in all of them
+# (policy.radar_always, the default: Doppler in every mode, used on most frames), and no frame of
+# it used a channel its mode switches off (the wheel outside livw/livrw, camera patches in
+# livr/livrw, where the camera's weight is 0).
 #   cmake -DCLI=... -DSCENARIO=... -DOUT=... -P check_run_full.cmake
 execute_process(COMMAND "${CLI}" run --scenario "${SCENARIO}" --modes full,all --out "${OUT}"
                         --quiet
@@ -44,8 +46,8 @@ function(count_used dir cols)
       list(GET f ${i_${c}} v)
       if(v GREATER 0)
         math(EXPR n_${c} "${n_${c}} + 1")
-        if(c STREQUAL "doppler_used" AND NOT m MATCHES "^(livr|livrw|all)$")
-          set(bad "${bad} line ${k}: Doppler used in mode ${m};")
+        if(c STREQUAL "camera_patches" AND m MATCHES "^(livr|livrw)$")
+          set(bad "${bad} line ${k}: camera patches in mode ${m};")
         endif()
         if(c STREQUAL "wheel_used" AND NOT m MATCHES "^(livw|livrw|all)$")
           set(bad "${bad} line ${k}: wheel used in mode ${m};")
@@ -53,6 +55,7 @@ function(count_used dir cols)
       endif()
     endforeach()
   endforeach()
+  set(frames ${last} PARENT_SCOPE)
   list(REMOVE_DUPLICATES modes_seen)
   foreach(c ${cols})
     set(n_${c} ${n_${c}} PARENT_SCOPE)
@@ -79,5 +82,10 @@ foreach(m ${modes_seen})
 endforeach()
 if(NOT bad STREQUAL "")
   message(FATAL_ERROR "mode full used channels its mode switched off:${bad}")
+endif()
+math(EXPR half "${frames} / 2")
+if(n_doppler_used LESS half)
+  message(FATAL_ERROR "mode full: Doppler on ${n_doppler_used} of ${frames} frames "
+                      "(policy.radar_always: the radar is on in every mode)")
 endif()
 message(STATUS "full: modes ${modes_seen}; all: every channel used")

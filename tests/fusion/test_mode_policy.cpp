@@ -25,11 +25,13 @@ TEST(ModePolicy, FixedModesIgnoreTheDetectors) {
   EXPECT_TRUE(lio.decide(r).geometric_degenerate);  // still reported
 }
 
-/// The adaptive policy without hysteresis (one frame sets or clears a flag).
+/// The paper's adaptive policy (the radar only while D_V = 1) without hysteresis (one frame sets or
+/// clears a flag).
 ModePolicyConfig immediate_adaptive(bool switch_on_visual) {
   ModePolicyConfig c;
   c.mode = FusionMode::kAdaptive;
   c.switch_on_visual = switch_on_visual;
+  c.radar_always = false;
   c.enter_frames = 1;
   c.leave_frames = 1;
   return c;
@@ -71,6 +73,36 @@ TEST(ModePolicy, WithoutVisualSwitchingDvIsReportedButTheModeFollowsDgOnly) {
   d = p.decide(r);
   EXPECT_TRUE(d.visual_degenerate);
   EXPECT_EQ(d.mode, FusionMode::kLivw);
+}
+
+TEST(ModePolicy, RadarAlwaysKeepsTheRadarOnInEveryAdaptiveMode) {
+  EXPECT_TRUE(ModePolicyConfig{}.radar_always);  // the default (false: the paper's switching)
+  ModePolicyConfig c = immediate_adaptive(true);
+  c.radar_always = true;
+  ModePolicy p(c);
+  ObservabilityReadings r;
+  r.o_g_threshold = 40.0;
+  const struct {
+    double o_v, o_g;
+    FusionMode mode;
+    double camera, wheel;
+  } cases[] = {{0.9, 5.0, FusionMode::kLiv, 1.0, 0.0},
+               {0.1, 5.0, FusionMode::kLivr, 0.0, 0.0},
+               {0.1, 100.0, FusionMode::kLivrw, 0.0, 1.0},
+               {0.9, 100.0, FusionMode::kLivw, 1.0, 1.0}};
+  for (const auto& k : cases) {
+    r.o_v = k.o_v, r.o_g = k.o_g;
+    const ModeDecision d = p.decide(r);
+    EXPECT_EQ(d.mode, k.mode) << "O_V " << k.o_v << ", O_G " << k.o_g;
+    EXPECT_EQ(d.weights[ChannelKind::kRadar], 1.0) << to_string(d.mode);
+    EXPECT_EQ(d.weights[ChannelKind::kDoppler], 1.0) << to_string(d.mode);
+    EXPECT_EQ(d.weights[ChannelKind::kCamera], k.camera) << to_string(d.mode);
+    EXPECT_EQ(d.weights[ChannelKind::kWheel], k.wheel) << to_string(d.mode);
+  }
+  // A fixed mode is not touched by the option.
+  c.mode = FusionMode::kLiv;
+  ModePolicy fixed(c);
+  EXPECT_EQ(fixed.decide(r).weights[ChannelKind::kDoppler], 0.0);
 }
 
 TEST(ModePolicy, NoChatteringAtANoisyBoundary) {

@@ -3,7 +3,8 @@
 /// with hysteresis so that modes do not chatter at a threshold. Pure and sensor-free: it sees
 /// numbers, not measurements, and is tested alone.
 ///
-///   nominal                 LIV   (LiDAR + camera)
+///   nominal                 LIV   (LiDAR + camera; + radar and Doppler with radar_always, the
+///                                  default)
 ///   D_V = 1                 LIVR  (radar geometry and Doppler on, the camera at
 ///                                  camera_weight_degraded: off by default, "disable visual
 ///                                  updates" of §V-C-1)
@@ -97,6 +98,13 @@ struct ModePolicyConfig {
   /// `full`: D_V = 1 switches to LIVR / LIVRW (the paper). False: D_V is computed and reported, the
   /// mode follows D_G only (LIV / LIVW) — the camera stays on in the smoke.
   bool switch_on_visual = true;
+  /// `full`: the radar channels (radar point-to-plane and Doppler) on in every mode, not only while
+  /// D_V = 1 (beyond the paper: the Doppler velocity holds a corridor's unconstrained axis, which
+  /// the LiDAR cannot, in clear air too). The mode reported stays the paper's LIV / LIVR / LIVW /
+  /// LIVRW: the camera and the wheel still follow D_V and D_G. On the simulated `mine` and its two
+  /// variants `full` reaches 0.415 / 0.101 / 0.214 m with it against 0.438 / 0.913 / 0.804 m
+  /// without (docs/lio.md); false is the paper's policy.
+  bool radar_always = true;
 
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const {
@@ -205,6 +213,10 @@ class ModePolicy {
                       : (d.geometric_degenerate ? FusionMode::kLivw : FusionMode::kLiv);
     }
     d.weights = weights_of(d.mode);
+    if (config_.mode == FusionMode::kAdaptive && config_.radar_always) {
+      d.weights[ChannelKind::kRadar] = 1.0;
+      d.weights[ChannelKind::kDoppler] = 1.0;
+    }
     d.switched = has_previous_ && d.mode != previous_;
     previous_ = d.mode;
     has_previous_ = true;
