@@ -225,7 +225,8 @@ struct ModeRun::Impl {
   bool stopped = false;  // failed, and not continuing after the failure
   std::chrono::steady_clock::time_point t_start;
   double wall_s = 0.0;
-  std::optional<BoundaryScore> visual_boundaries;  // after finish(): D_V against the truth
+  std::optional<BoundaryScore> visual_boundaries;     // after finish(): D_V against the truth
+  std::optional<BoundaryScore> geometric_boundaries;  // after finish(): D_G against the truth
 };
 
 ModeRun::ModeRun(const std::string& mode, const RunOptions& options, const RunSource& source,
@@ -287,8 +288,11 @@ void ModeRun::finish() {
                        std::to_string(r.config.initializer.window_samples) + " samples)");
   }
   r.recorder.evaluate();
+  const FigureRun run = figure_run();
   r.visual_boundaries = visual_boundary_score(
-      figure_run(), source.conditions(), r.config.policy.o_v_threshold, r.config.policy.hysteresis);
+      run, source.conditions(), r.config.policy.o_v_threshold, r.config.policy.hysteresis);
+  r.geometric_boundaries =
+      geometric_boundary_score(run, source.conditions(), r.config.policy.hysteresis);
 }
 
 void ModeRun::write_outputs(const fs::path& dir) const {
@@ -303,10 +307,10 @@ void ModeRun::write_outputs(const fs::path& dir) const {
 #endif
   r.recorder.write_frames_csv((dir / "frames.csv").string());
   const VoxelMapStats ms = r.pipeline->map().stats();
-  const std::optional<BoundaryScore>& vb = r.visual_boundaries;
-  r.recorder.write_summary_json((dir / "summary.json").string(), r.mode, r.source.description,
-                                r.wall_s, ms.root_voxels, ms.planes, ms.points,
-                                vb ? boundary_score_json(*vb) : "");
+  const std::optional<BoundaryScore>&vb = r.visual_boundaries, &gb = r.geometric_boundaries;
+  r.recorder.write_summary_json(
+      (dir / "summary.json").string(), r.mode, r.source.description, r.wall_s, ms.root_voxels,
+      ms.planes, ms.points, vb ? boundary_score_json(*vb) : "", gb ? boundary_score_json(*gb) : "");
   if (r.source.simulated() && !r.source.conditions().empty()) {
     write_conditions((dir / "conditions.csv").string(), r.source.conditions());
   }
@@ -314,6 +318,10 @@ void ModeRun::write_outputs(const fs::path& dir) const {
 
 const std::optional<BoundaryScore>& ModeRun::visual_boundaries() const {
   return impl_->visual_boundaries;
+}
+
+const std::optional<BoundaryScore>& ModeRun::geometric_boundaries() const {
+  return impl_->geometric_boundaries;
 }
 
 FigureRun ModeRun::figure_run() const {
@@ -344,6 +352,9 @@ void ModeRun::print(const fs::path& dir) const {
   r.pipeline->print_channels(r.mode, r.source);
   if (r.visual_boundaries) {
     std::printf("D_V vs truth    %s\n", boundary_score_line(*r.visual_boundaries).c_str());
+  }
+  if (r.geometric_boundaries) {
+    std::printf("D_G vs truth    %s\n", boundary_score_line(*r.geometric_boundaries).c_str());
   }
 }
 

@@ -60,6 +60,9 @@ class ModeRun {
   /// D_V's intervals against the simulator's true transmittance (switch_score.hpp), scored by
   /// finish(); empty before, without conditions or without images.
   const std::optional<BoundaryScore>& visual_boundaries() const;
+  /// D_G's intervals against the ideal geometry (ConditionSample::ideal_s_p / ideal_s_r), scored
+  /// by finish(); empty before, without conditions with ideal scores or without O_G.
+  const std::optional<BoundaryScore>& geometric_boundaries() const;
   /// The figures and the channels' counts on stdout.
   void print(const std::filesystem::path& dir) const;
   /// The recorder (frames so far; scores after finish()).

@@ -316,7 +316,8 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
                                      const std::string& source, double wall_s,
                                      std::size_t map_voxels, std::size_t map_planes,
                                      std::size_t map_points,
-                                     const std::string& visual_boundaries_json) const {
+                                     const std::string& visual_boundaries_json,
+                                     const std::string& geometric_boundaries_json) const {
   const double data_span_s = std::isfinite(first_t_) ? last_t_ - first_t_ : 0.0;
   const double realtime_factor = lio_ms_total_ > 0.0 ? data_span_s / (1e-3 * lio_ms_total_) : 0.0;
   const double wall_realtime_factor = wall_s > 0.0 ? data_span_s / wall_s : 0.0;
@@ -381,6 +382,9 @@ void RunRecorder::write_summary_json(const std::string& path, const std::string&
   // D_V's on and off against the simulator's true transmittance (switch_score.hpp).
   js << "  \"visual_boundaries\": "
      << (visual_boundaries_json.empty() ? "null" : visual_boundaries_json) << ",\n";
+  // D_G's on and off against the ideal geometry's eq. (21) (switch_score.hpp).
+  js << "  \"geometric_boundaries\": "
+     << (geometric_boundaries_json.empty() ? "null" : geometric_boundaries_json) << ",\n";
   // The stretches in one mode (each ends where the next begins), over the whole run.
   js << "  \"switches\": [";
   const std::vector<ModeInterval> intervals = mode_intervals(figure_run(mode, source, 0.4).frames);

@@ -134,11 +134,13 @@ class RunRecorder {
   /// frames.csv.
   void write_frames_csv(const std::string& path) const;
   /// summary.json; `map` figures and timing of the whole run come from the caller, and
-  /// `visual_boundaries_json` (a JSON object, switch_score.hpp; "" writes null).
+  /// `visual_boundaries_json`, `geometric_boundaries_json` (JSON objects, switch_score.hpp; ""
+  /// writes null).
   void write_summary_json(const std::string& path, const std::string& mode,
                           const std::string& source, double wall_s, std::size_t map_voxels,
                           std::size_t map_planes, std::size_t map_points,
-                          const std::string& visual_boundaries_json = "") const;
+                          const std::string& visual_boundaries_json = "",
+                          const std::string& geometric_boundaries_json = "") const;
   /// The frames as the figures see them (run_figures.hpp), with the failure and AvgErr (after
   /// evaluate()); `o_v_threshold` is the policy's.
   FigureRun figure_run(const std::string& mode, const std::string& source,

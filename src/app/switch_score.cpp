@@ -1,7 +1,9 @@
 #include "switch_score.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
 #include <fire_livwo/eval/metrics_json.hpp>
@@ -20,37 +22,72 @@ std::string intervals_json(const std::vector<PathInterval>& v) {
   js << "]";
   return js.str();
 }
+
+/// The truth's flag from one reading per conditions row, through the policy's band: set when
+/// the reading is beyond `threshold` (below it when `degraded_below`, else at or above it), clear
+/// again past `clear_at` — the policy's rule without its frame counts. NaN readings are skipped.
+struct TruthBand {
+  std::function<double(const ConditionSample&)> reading;
+  bool degraded_below = true;
+  double threshold = 0.0;
+  double clear_at = 0.0;
+};
+
+/// The frames' flag (`flag`, after hysteresis) against the truth's, over the run's time span.
+std::optional<BoundaryScore> score_against_truth(const FigureRun& run,
+                                                 const std::vector<ConditionSample>& truth,
+                                                 const TruthBand& band, int FigureFrame::*flag,
+                                                 double tolerance_m) {
+  if (truth.empty() || run.frames.empty()) return std::nullopt;
+  std::vector<double> s_det, s_true;
+  std::vector<bool> detected, degraded;
+  for (const FigureFrame& f : run.frames) {
+    s_det.push_back(f.s);
+    detected.push_back(f.*flag != 0);
+  }
+  const double t0 = run.frames.front().t, t1 = run.frames.back().t;
+  bool on = false;
+  for (const ConditionSample& c : truth) {
+    const double x = band.reading(c);
+    if (c.t < t0 || c.t > t1 || std::isnan(x)) continue;
+    const bool beyond = band.degraded_below ? x < band.threshold : x >= band.threshold;
+    const bool back = band.degraded_below ? x > band.clear_at : x < band.clear_at;
+    on = on ? !back : beyond;
+    s_true.push_back(c.s);
+    degraded.push_back(on);
+  }
+  if (s_true.empty()) return std::nullopt;
+  return score_boundaries(flagged_intervals(s_true, degraded), flagged_intervals(s_det, detected),
+                          tolerance_m);
+}
 }  // namespace
 
 std::optional<BoundaryScore> visual_boundary_score(const FigureRun& run,
                                                    const std::vector<ConditionSample>& truth,
                                                    double o_v_threshold, double hysteresis,
                                                    double tolerance_m) {
-  std::vector<double> s_det;
-  std::vector<bool> d_v;
-  bool any_image = false;
-  for (const FigureFrame& f : run.frames) {
-    any_image = any_image || std::isfinite(f.o_v);
-    s_det.push_back(f.s);
-    d_v.push_back(f.d_v != 0);
-  }
-  if (truth.empty() || !any_image || run.frames.empty()) return std::nullopt;
-  const double t0 = run.frames.front().t, t1 = run.frames.back().t;
-  // The truth through the policy's band: degraded below the threshold, clear again above
-  // threshold·(1 + hysteresis) — the same rule as D_V's, without the frame counts.
-  std::vector<double> s_true;
-  std::vector<bool> degraded;
-  bool on = false;
-  for (const ConditionSample& c : truth) {
-    if (c.t < t0 || c.t > t1) continue;
-    const double t = c.camera_mean_transmittance;
-    on = on ? !(t > o_v_threshold * (1.0 + hysteresis)) : t < o_v_threshold;
-    s_true.push_back(c.s);
-    degraded.push_back(on);
-  }
-  if (s_true.empty()) return std::nullopt;
-  return score_boundaries(flagged_intervals(s_true, degraded), flagged_intervals(s_det, d_v),
-                          tolerance_m);
+  const bool any_image = std::any_of(run.frames.begin(), run.frames.end(),
+                                     [](const FigureFrame& f) { return std::isfinite(f.o_v); });
+  if (!any_image) return std::nullopt;
+  // Degraded below the threshold, clear again above threshold·(1 + hysteresis).
+  const TruthBand band{[](const ConditionSample& c) { return c.camera_mean_transmittance; }, true,
+                       o_v_threshold, o_v_threshold * (1.0 + hysteresis)};
+  return score_against_truth(run, truth, band, &FigureFrame::d_v, tolerance_m);
+}
+
+std::optional<BoundaryScore> geometric_boundary_score(const FigureRun& run,
+                                                      const std::vector<ConditionSample>& truth,
+                                                      double hysteresis, double tolerance_m) {
+  const auto evaluated = std::find_if(run.frames.begin(), run.frames.end(), [](const auto& f) {
+    return std::isfinite(f.o_g) && std::isfinite(f.o_g_threshold);
+  });
+  if (evaluated == run.frames.end()) return std::nullopt;
+  const double threshold = evaluated->o_g_threshold;
+  // Degenerate at or above the threshold, conditioned again below threshold·(1 − hysteresis);
+  // max() is NaN only when both ideal scores are (an older conditions.csv).
+  const TruthBand band{[](const ConditionSample& c) { return std::fmax(c.ideal_s_p, c.ideal_s_r); },
+                       false, threshold, threshold * (1.0 - hysteresis)};
+  return score_against_truth(run, truth, band, &FigureFrame::d_g, tolerance_m);
 }
 
 std::string boundary_score_json(const BoundaryScore& score) {

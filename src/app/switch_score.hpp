@@ -1,9 +1,12 @@
 #pragma once
-/// @file `fire_livwo run`'s score of the visual switch against the simulator's ground truth
-/// (issue 11: "the switches happen where the smoke begins and ends, within ±3 m"): the true
-/// visual degradation is the true mean camera transmittance (conditions.csv) through the policy's
-/// O_V threshold and hysteresis band, the detected one the frames' D_V after hysteresis (the flag
-/// `full` switches on). Written to summary.json ("visual_boundaries") and printed.
+/// @file `fire_livwo run`'s score of the switches against the simulator's ground truth (issue 11:
+/// "the switches happen where the smoke and the degenerate corridor begin and end, within ±3 m").
+/// The true visual degradation is the true mean camera transmittance (conditions.csv) through the
+/// policy's O_V threshold and hysteresis band, the detected one the frames' D_V after hysteresis
+/// (the flag `full` switches on). The true geometric degradation is eq. (21) on each scan's ideal
+/// information (ConditionSample::ideal_s_p / ideal_s_r) through the detector's threshold and the
+/// policy's band, the detected one the frames' D_G. Written to summary.json
+/// ("visual_boundaries", "geometric_boundaries") and printed.
 
 #include <optional>
 #include <string>
@@ -24,6 +27,14 @@ std::optional<BoundaryScore> visual_boundary_score(const FigureRun& run,
                                                    const std::vector<ConditionSample>& truth,
                                                    double o_v_threshold, double hysteresis,
                                                    double tolerance_m = 3.0);
+
+/// The D_G intervals of `run` (after hysteresis) scored against the truth: truly degenerate from
+/// where the ideal O_G = max(ideal_s_p, ideal_s_r) reaches the run's O_G threshold until it falls
+/// below threshold·(1 − hysteresis). Empty when there is no truth with ideal scores or the run
+/// never evaluated O_G.
+std::optional<BoundaryScore> geometric_boundary_score(const FigureRun& run,
+                                                      const std::vector<ConditionSample>& truth,
+                                                      double hysteresis, double tolerance_m = 3.0);
 
 /// The score as a JSON object (one line).
 std::string boundary_score_json(const BoundaryScore& score);

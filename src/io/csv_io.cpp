@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "text_util.hpp"
 
@@ -12,11 +13,13 @@ namespace {
 
 using namespace io_detail;
 
-/// Reads the data lines of a CSV file after checking its header; calls `row(fields, line_no,
-/// line)` for each.
+/// Reads the data lines of a CSV file after checking its header against the accepted ones; calls
+/// `row(fields, line_no, line)` for each (as many fields as the header that matched).
 template <typename RowFn>
-void read_csv(const std::string& path, const char* what, const std::string& header,
-              std::size_t columns, RowFn row) {
+void read_csv(const std::string& path, const char* what, const std::vector<std::string>& headers,
+              RowFn row) {
+  const std::string& header = headers.front();  // the current one, named in errors
+  std::size_t columns = 0;
   std::ifstream in = open_in(path, what);
   std::string line;
   std::size_t line_no = 0;
@@ -32,7 +35,10 @@ void read_csv(const std::string& path, const char* what, const std::string& head
         if (i) got += ',';
         got += std::string(trim(fields[i]));
       }
-      if (got != header) {
+      for (const std::string& h : headers) {
+        if (got == h) columns = split(h, ',', false).size();
+      }
+      if (columns == 0) {
         throw std::runtime_error(
             line_error(path, line_no, line, "expected the header '" + header + "'"));
       }
@@ -96,7 +102,7 @@ std::vector<ControlPointRef> read_control_points(const std::string& path, std::v
   std::vector<ControlPointRef> out;
   if (s) s->clear();
   read_csv(
-      path, "control points file", kControlPointsCsvHeader, 6,
+      path, "control points file", {kControlPointsCsvHeader},
       [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
         ControlPointRef c;
         c.id = int_field(f, 0, "id", path, line_no, line);
@@ -137,7 +143,8 @@ void write_conditions(const std::string& path, const std::vector<ConditionSample
     out << format_double(c.t) << ',' << format_double(c.s) << ',' << c.section << ','
         << format_double(c.beta_per_m) << ',' << format_double(c.camera_mean_transmittance) << ','
         << c.clutter_10m << ',' << c.lidar_wall_returns << ',' << c.lidar_smoke_returns << ','
-        << format_double(c.wheel_slip) << '\n';
+        << format_double(c.wheel_slip) << ',' << format_double(c.ideal_s_p) << ','
+        << format_double(c.ideal_s_r) << '\n';
   }
   close_out(out, path);
 }
@@ -145,7 +152,7 @@ void write_conditions(const std::string& path, const std::vector<ConditionSample
 std::vector<ConditionSample> read_conditions(const std::string& path) {
   std::vector<ConditionSample> out;
   read_csv(
-      path, "conditions file", kConditionsCsvHeader, 9,
+      path, "conditions file", {kConditionsCsvHeader, kConditionsCsvHeaderV1},
       [&](const std::vector<std::string_view>& f, std::size_t line_no, const std::string& line) {
         ConditionSample c;
         c.t = number_field(f, 0, "t", true, path, line_no, line);
@@ -158,6 +165,10 @@ std::vector<ConditionSample> read_conditions(const std::string& path) {
         c.lidar_wall_returns = int_field(f, 6, "lidar_wall_returns", path, line_no, line);
         c.lidar_smoke_returns = int_field(f, 7, "lidar_smoke_returns", path, line_no, line);
         c.wheel_slip = number_field(f, 8, "wheel_slip", true, path, line_no, line);
+        if (f.size() > 9) {  // NaN (not computed) is allowed; +inf is a fully free block
+          c.ideal_s_p = number_field(f, 9, "ideal_s_p", false, path, line_no, line);
+          c.ideal_s_r = number_field(f, 10, "ideal_s_r", false, path, line_no, line);
+        }
         check_time_order(c.t, out.empty() ? 0.0 : out.back().t, !out.empty(), path, line_no, line);
         out.push_back(c);
       });

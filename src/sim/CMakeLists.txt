@@ -32,7 +32,7 @@ fire_livwo_add_module(sim
     simulator.cpp
     overview.cpp
     "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp"
-  DEPENDS fire_livwo::sensors
+  DEPENDS fire_livwo::sensors fire_livwo::detect
   PACKAGES "yaml-cpp" "embree 3" "OpenCV COMPONENTS core imgproc imgcodecs")
 target_link_libraries(fire_livwo_sim PRIVATE yaml-cpp embree opencv_core opencv_imgproc
                                              opencv_imgcodecs)

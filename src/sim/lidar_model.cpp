@@ -1,6 +1,8 @@
 // LiDAR model (see lidar_model.hpp).
 #include <fire_livwo/sim/lidar_model.hpp>
 
+#include <fire_livwo/detect/geometric_hessian.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -61,6 +63,7 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     pk[static_cast<std::size_t>(k)] = xk.p_G_I;
   }
   const bool first_only = model_.return_mode == LidarReturnMode::kFirst;
+  GeometricHessianAccumulator ideal;  // LidarScanStats::ideal_information
   for (int i = 0; i < n; ++i) {
     const double dt = period * i / n;
     const int ring = i % model_.lines;
@@ -83,6 +86,12 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
       const double rho_cos = world_.albedo(hit) * std::abs(hit.normal.dot(dir));
       const double t = std::exp(-smoke_.optical_depth(s0, ds_per_m, hit.range, true));
       wall = budget_.surface(rho_cos, t, hit.range);
+      if (hit.range >= model_.min_range_m && budget_.surface(rho_cos, 1.0, hit.range)) {
+        const double cos2 = std::pow(hit.normal.dot(dir), 2);
+        const double var = range_sigma_ * range_sigma_ * cos2 +
+                           std::pow(hit.range * bearing_sigma_, 2) * (1.0 - cos2);
+        ideal.add_point(hit.point, hit.normal, std::sqrt(std::max(var, 1e-6)), R, p_G);
+      }
     }
     // Smoke as a soft target in range bins before the surface.
     SmokeEchoes smoke = budget_.smoke(smoke_, s0, ds_per_m, surface_range, first_only, rng_);
@@ -141,6 +150,7 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
       out.points.push_back(p);
     }
   }
+  st.ideal_information = ideal.hessian();
   if (stats) *stats = st;
   return out;
 }

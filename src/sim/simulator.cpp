@@ -1,6 +1,8 @@
 // The simulator's stream (see simulator.hpp).
 #include <fire_livwo/sim/simulator.hpp>
 
+#include <fire_livwo/detect/geometric_degeneracy.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -102,6 +104,14 @@ class CameraWorker {
 };
 }  // namespace
 
+namespace {
+/// Path window of the ideal geometric scores [m]: the information of every scan within ±1 m is
+/// summed, so that the truth is the geometry of a place a few metres long, what the ±3 m rule
+/// judges. Scan by scan, Tunnel1's s_p crosses the threshold for 0.2–2 m as pillars and niches
+/// pass (26 true D_G intervals on the `mine`; 6 with this window).
+constexpr double kIdealWindowM = 2.0;
+}  // namespace
+
 struct Simulator::Impl {
   Scenario scenario;
   SimulatorOptions options;
@@ -117,6 +127,38 @@ struct Simulator::Impl {
   std::array<long, 5> index{};
   std::array<bool, 5> enabled{};
   std::vector<ConditionSample> conditions;
+  // Per conditions row, its scan's ideal information; rows before `ideal_settled` have their
+  // final (centred-window) ideal scores.
+  std::vector<Eigen::Matrix<double, 6, 6>> ideal_information;
+  std::size_t ideal_settled = 0;
+
+  /// ConditionSample::ideal_s_p / ideal_s_r of row i from the information of the rows within
+  /// ±kIdealWindowM / 2 of its path position (those recorded so far).
+  void score_ideal(std::size_t i) {
+    const double h = 0.5 * kIdealWindowM, s_i = conditions[i].s;
+    Eigen::Matrix<double, 6, 6> H = ideal_information[i];
+    for (std::size_t j = i; j-- > 0 && std::abs(conditions[j].s - s_i) <= h;) {
+      H += ideal_information[j];
+    }
+    for (std::size_t j = i + 1; j < conditions.size() && std::abs(conditions[j].s - s_i) <= h;
+         ++j) {
+      H += ideal_information[j];
+    }
+    const GeometricDegeneracyResult g = GeometricDegeneracyDetector().evaluate(H);
+    conditions[i].ideal_s_p = g.s_p();
+    conditions[i].ideal_s_r = g.s_r();
+  }
+  /// Scores the newest row with the window so far, and settles every row whose window is
+  /// complete (all: every row, at the end of the stream).
+  void settle_ideal(bool all) {
+    if (conditions.empty()) return;
+    const double s_new = conditions.back().s;
+    score_ideal(conditions.size() - 1);
+    while (ideal_settled < conditions.size() &&
+           (all || conditions[ideal_settled].s + 0.5 * kIdealWindowM < s_new)) {
+      score_ideal(ideal_settled++);
+    }
+  }
   double last_mean_t = 1.0;
   double last_t = 0.0;
   // The next camera frame, rendered on a thread of its own (single-threaded) while this one
@@ -229,7 +271,10 @@ int Simulator::next_sensor(Measurement& m) {
     const double t = s.stamp(j, s.index[j]);
     if (t < best_t) best_t = t, best = j;
   }
-  if (best == 5) return -1;
+  if (best == 5) {
+    s.settle_ideal(true);  // the end of the stream: the last rows' windows are what there is
+    return -1;
+  }
   const long k = s.index[best]++;
   s.last_t = best_t;
   const Trajectory& traj = s.trajectory;
@@ -253,6 +298,9 @@ int Simulator::next_sensor(Measurement& m) {
       c.lidar_smoke_returns = st.smoke_returns;
       c.wheel_slip = s.wheel.slip_at(x.s);
       s.conditions.push_back(c);
+      // The truth of the geometric detector: eq. (21) on the ideal information (no threshold).
+      s.ideal_information.push_back(st.ideal_information);
+      s.settle_ideal(false);
       break;
     }
     case 2:

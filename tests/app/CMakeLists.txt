@@ -6,6 +6,12 @@ if(FIRE_LIVWO_HAVE_OPENCV)
   target_include_directories(test_run_figures PRIVATE "${PROJECT_SOURCE_DIR}/src/app")
 endif()
 
+# The switch scores against the simulator's truth (src/app/switch_score.cpp: header-only deps).
+fire_livwo_add_test(test_switch_score
+  SOURCES test_switch_score.cpp "${PROJECT_SOURCE_DIR}/src/app/switch_score.cpp"
+  LIBS fire_livwo::eval fire_livwo::sensors)
+target_include_directories(test_switch_score PRIVATE "${PROJECT_SOURCE_DIR}/src/app")
+
 # The fan-out queue of `run --modes` (src/app/measurement_fanout.hpp, header-only).
 find_package(Threads REQUIRED)
 fire_livwo_add_test(test_measurement_fanout SOURCES test_measurement_fanout.cpp

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -173,6 +175,8 @@ TEST(Conditions, RoundTrip) {
     c.lidar_wall_returns = 9000 - 17 * i;
     c.lidar_smoke_returns = 3 * i;
     c.wheel_slip = i > 20 ? 0.15 : 0.0;
+    c.ideal_s_p = i == 3 ? std::numeric_limits<double>::infinity() : 10.0 + 7.25 * i;
+    c.ideal_s_r = i == 4 ? std::numeric_limits<double>::quiet_NaN() : 40.0 / (1 + i);
     cs.push_back(c);
   }
   write_conditions(dir.file("c.csv"), cs);
@@ -188,6 +192,37 @@ TEST(Conditions, RoundTrip) {
     EXPECT_EQ(back[i].lidar_wall_returns, cs[i].lidar_wall_returns);
     EXPECT_EQ(back[i].lidar_smoke_returns, cs[i].lidar_smoke_returns);
     EXPECT_EQ(back[i].wheel_slip, cs[i].wheel_slip);
+    EXPECT_EQ(back[i].ideal_s_p, cs[i].ideal_s_p);
+    if (std::isnan(cs[i].ideal_s_r)) {
+      EXPECT_TRUE(std::isnan(back[i].ideal_s_r));
+    } else {
+      EXPECT_EQ(back[i].ideal_s_r, cs[i].ideal_s_r);
+    }
+  }
+}
+
+TEST(Conditions, ReadsTheFormerNineColumnFileWithoutIdealScores) {
+  TempDir dir;
+  {
+    std::ofstream f(dir.file("old.csv"));
+    f << kConditionsCsvHeaderV1 << "\n0.5,1.25,2,0.1,0.8,3,9000,12,0\n";
+  }
+  const auto back = read_conditions(dir.file("old.csv"));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].lidar_smoke_returns, 12);
+  EXPECT_TRUE(std::isnan(back[0].ideal_s_p));
+  EXPECT_TRUE(std::isnan(back[0].ideal_s_r));
+  // The current header with a row one column short is an error naming the file.
+  {
+    std::ofstream f(dir.file("short.csv"));
+    f << kConditionsCsvHeader << "\n0.5,1.25,2,0.1,0.8,3,9000,12,0,40\n";
+  }
+  try {
+    read_conditions(dir.file("short.csv"));
+    FAIL() << "a short row was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("short.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected 11"), std::string::npos) << e.what();
   }
 }
 

@@ -54,6 +54,28 @@ class GeometryOracle {
     return hi;
   }
 
+  /// eq. (21) on the LiDAR's ideal information (LidarScanStats::ideal_information) of `evals`
+  /// scans at s: the truth conditions.csv carries (ConditionSample::ideal_s_p / ideal_s_r).
+  Station ideal_station(double s, int evals = 3) {
+    Station out;
+    out.s = s;
+    const Eigen::Vector3d axis = line_.at(s).tangent();
+    PoseHessian H = PoseHessian::Zero();
+    for (int k = 0; k < evals; ++k) {
+      LidarScanStats st;
+      lidar_.scan(
+          time_at(s) + 0.1 * k, [this](double tt) { return traj_.at(tt); }, &st);
+      H += st.ideal_information;
+      out.matched += st.wall_returns;
+    }
+    const GeometricDegeneracyResult r = GeometricDegeneracyDetector().evaluate(H);
+    out.s_p = r.s_p();
+    out.s_r = r.s_r();
+    out.degenerate = r.degenerate;
+    out.axial_info = axis.dot(H.bottomRightCorner<3, 3>() * axis) / evals;
+    return out;
+  }
+
   /// Maps `history_m` of travel before s at `insert_hz`, then scores `evals` scans at s.
   Station station(double s, double history_m = 10.0, double insert_hz = 5.0, int evals = 3) {
     VoxelMap map;
@@ -153,6 +175,36 @@ TEST(MineGeometry, Tunnel1IsRichAndTunnel3DegenerateAlongItsAxis) {
       EXPECT_FALSE(st.degenerate) << "Tunnel1 s = " << s << ": s_p " << st.s_p;
     } else {
       EXPECT_TRUE(st.degenerate) << "Tunnel3 s = " << s << ": s_p " << st.s_p;
+    }
+  }
+}
+
+TEST(MineGeometry, TheIdealInformationIsRichInTunnel1AndDegenerateFromTunnel2On) {
+  // The simulator's truth for D_G (conditions.csv ideal_s_p / ideal_s_r, docs/simulator.md).
+  // Without map error it is sharper than the mapped stations above: Tunnel1 has a few places
+  // near the threshold (s_p 130–170 at 10, 25, 55, 75, 85 m: the sweep), so the stations here
+  // are clear of them, below the policy's band (130·0.8); sparse Tunnel2 and Tunnel3 are far
+  // above it.
+  GeometryOracle oracle("mine");
+  const bool sweep = std::getenv("FIRE_LIVWO_PRINT_MINE_GEOMETRY") != nullptr;
+  const double threshold = GeometricDegeneracyConfig{}.s_p_threshold;
+  std::vector<double> stations = {20.0, 30.0, 45.0, 60.0, 80.0, 95.0, 150.0, 190.0, 230.0, 260.0};
+  if (sweep) {
+    stations.clear();
+    for (double s = 5.0; s < 280.0; s += 5.0) stations.push_back(s);
+  }
+  std::printf("     s   returns    ideal s_p  ideal s_r   axial info  D_G\n");
+  for (double s : stations) {
+    const Station st = oracle.ideal_station(s, sweep ? 10 : 3);
+    std::printf("%6.1f %8d %12.1f %10.1f %12.1f   %d\n", st.s, st.matched, st.s_p, st.s_r,
+                st.axial_info, st.degenerate ? 1 : 0);
+    if (sweep) continue;
+    ASSERT_GT(st.matched, 20000) << "s " << s;
+    EXPECT_LT(st.s_r, 0.8 * threshold) << "s = " << s;  // the rotation is held everywhere
+    if (s < 90.0) {
+      EXPECT_LT(st.s_p, 0.8 * threshold) << "Tunnel1 s = " << s;
+    } else {
+      EXPECT_GT(st.s_p, 1.5 * threshold) << "Tunnel2/3 s = " << s;
     }
   }
 }

@@ -16,6 +16,10 @@ inline constexpr const char* kControlPointsCsvHeader = "id,t,s,x,y,z";
 /// The header line of conditions.csv.
 inline constexpr const char* kConditionsCsvHeader =
     "t,s,section,beta_per_m,camera_mean_transmittance,clutter_10m,lidar_wall_returns,"
+    "lidar_smoke_returns,wheel_slip,ideal_s_p,ideal_s_r";
+/// The header of conditions.csv before the ideal geometric scores (read, ideal_s_p/r NaN).
+inline constexpr const char* kConditionsCsvHeaderV1 =
+    "t,s,section,beta_per_m,camera_mean_transmittance,clutter_10m,lidar_wall_returns,"
     "lidar_smoke_returns,wheel_slip";
 
 /// Reads control points (`id,t,s,x,y,z`: id, time the IMU passes the point [s], path position
@@ -38,7 +42,7 @@ void write_control_points(const std::string& path, const std::vector<ControlPoin
 /// @throws std::runtime_error when the file cannot be written.
 void write_conditions(const std::string& path, const std::vector<ConditionSample>& conditions);
 
-/// Reads conditions.csv (the header must be kConditionsCsvHeader).
+/// Reads conditions.csv (the header must be kConditionsCsvHeader or kConditionsCsvHeaderV1).
 /// @throws std::runtime_error as read_control_points.
 std::vector<ConditionSample> read_conditions(const std::string& path);
 

@@ -6,6 +6,8 @@
 
 #include <functional>
 
+#include <Eigen/Core>
+
 #include <fire_livwo/sensors/lidar_scan.hpp>
 #include <fire_livwo/sim/lidar_link_budget.hpp>
 #include <fire_livwo/sim/random.hpp>
@@ -25,6 +27,13 @@ struct LidarScanStats {
   int wall_returns = 0;   ///< points off surfaces
   int smoke_returns = 0;  ///< points off smoke particles (label 1)
   int lost = 0;           ///< beams with no detectable echo
+  /// The scan's ideal geometric information over the body pose error (δθ, δp), as
+  /// detect/geometric_hessian.hpp accumulates it: one row per beam whose surface echo would be
+  /// detected in clear air (at or beyond the minimum range), on the true surface and normal at
+  /// the true pose of its time, weighted by the LiDAR's own point-to-plane variance
+  /// σ_r² cos²θ + r² σ_b² sin²θ (θ the incidence angle). Smoke, map error and downsampling are
+  /// not in it: ConditionSample::ideal_s_p / ideal_s_r, the truth of the geometric detector.
+  Eigen::Matrix<double, 6, 6> ideal_information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 /// Generates LiDAR scans.
