@@ -83,13 +83,16 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
     // The surface echo, behind the two-way optical depth along the beam.
     std::optional<LidarEcho> wall;
     if (has_hit) {
-      const double rho_cos = world_.albedo(hit) * std::abs(hit.normal.dot(dir));
+      const double cos_inc = hit.normal.dot(dir);
+      const double rho_cos = world_.albedo(hit) * std::abs(cos_inc);
       const double t = std::exp(-smoke_.optical_depth(s0, ds_per_m, hit.range, true));
       wall = budget_.surface(rho_cos, t, hit.range);
-      if (hit.range >= model_.min_range_m && budget_.surface(rho_cos, 1.0, hit.range)) {
-        const double cos2 = std::pow(hit.normal.dot(dir), 2);
-        const double var = range_sigma_ * range_sigma_ * cos2 +
-                           std::pow(hit.range * bearing_sigma_, 2) * (1.0 - cos2);
+      // The ideal row: detectable in clear air (in clear air that is `wall` itself).
+      const bool clear_detectable =
+          t == 1.0 ? wall.has_value() : budget_.surface(rho_cos, 1.0, hit.range).has_value();
+      if (clear_detectable && hit.range >= model_.min_range_m) {
+        const double cos2 = cos_inc * cos_inc, r_b = hit.range * bearing_sigma_;
+        const double var = range_sigma_ * range_sigma_ * cos2 + r_b * r_b * (1.0 - cos2);
         ideal.add_point(hit.point, hit.normal, std::sqrt(std::max(var, 1e-6)), R, p_G);
       }
     }
