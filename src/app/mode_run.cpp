@@ -331,7 +331,9 @@ FigureRun ModeRun::figure_run() const {
 
 void ModeRun::write_figures(const fs::path& dir) const {
 #ifdef FIRE_LIVWO_HAVE_FIGURES
-  const FigureRun run = figure_run();
+  FigureRun run = figure_run();
+  if (impl_->geometric_boundaries) run.truth_degenerate = impl_->geometric_boundaries->truth;
+  if (impl_->visual_boundaries) run.truth_smoke = impl_->visual_boundaries->truth;
   for (const std::string& note :
        {write_trajectory_png((dir / "trajectory.png").string(), run).note,
         write_degeneracy_png((dir / "degeneracy.png").string(), run).note}) {

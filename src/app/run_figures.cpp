@@ -636,6 +636,9 @@ DegeneracyFigure write_degeneracy_png(const std::string& path, const FigureRun& 
   }
   for (const std::string& m : shaded_modes) entry(sc(mode_shade(m)), "mode " + m, true);
   if (switching) entry(kWhite, "mode " + nominal + " (nominal)", true);
+  const bool truth_bars =
+      fig.against_s && (!run.truth_degenerate.empty() || !run.truth_smoke.empty());
+  if (truth_bars) entry(sc(FigureColours::kTruthBar), "truth (simulator)", true);
   entry(sc(FigureColours::kDegraded), "degraded", true);
   entry(sc(FigureColours::kLost), "lost", true);
 
@@ -676,6 +679,24 @@ DegeneracyFigure write_degeneracy_png(const std::string& path, const FigureRun& 
     for (const PlotAxes* a : {&fig.o_g, &fig.o_v}) {
       if (a->valid()) span_px(*a, x_fail, a->x_max, kAfterFailure);
     }
+  }
+  // The simulator's truth as a bar along the bottom of its panel, over the shading: where the
+  // policy's flag should be set (switch_score.hpp), to read the switches against.
+  if (truth_bars) {
+    constexpr int kBar = 9;
+    const auto bars = [&](const PlotAxes& a, const std::vector<PathInterval>& truth) {
+      if (!a.valid()) return;
+      for (const PathInterval& iv : truth) {
+        const int p0 = std::clamp(to_px(a.px_x(iv.s_start)), a.left, a.left + a.width);
+        const int p1 = std::clamp(to_px(a.px_x(iv.s_end)), a.left, a.left + a.width);
+        if (p1 <= p0) continue;
+        cv::rectangle(img, cv::Rect(p0, a.top + a.height - kBar, p1 - p0, kBar),
+                      sc(FigureColours::kTruthBar), cv::FILLED);
+        ++fig.truth_bars;
+      }
+    };
+    bars(fig.o_g, run.truth_degenerate);
+    bars(fig.o_v, run.truth_smoke);
   }
   const std::string x_label = fig.against_s ? "path position s [m]" : "t [s]";
   draw_axes(img, fig.o_g, "", "O_G (log)", false);

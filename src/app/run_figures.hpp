@@ -4,7 +4,9 @@
 ///    and x(t), y(t) beside it (the paper's Fig. 6); start ○ and failure × marked;
 ///  - degeneracy.png: O_G against the path position s (time without ground truth) with its
 ///    threshold, O_V with its threshold when a camera was read, the intervals of every
-///    non-nominal mode shaded and labelled (Figs. 7 and 8), and the tracking state as a strip;
+///    non-nominal mode shaded and labelled (Figs. 7 and 8), the simulator's truth (degenerate
+///    geometry, smoke) as dark bars along the bottom of the O_G and O_V panels, and the tracking
+///    state as a strip;
 ///  - trajectories.png (`--modes`): every mode's top view and x(t) over the truth.
 /// A failed run is drawn up to its failure, the failure marked. Non-finite values are skipped
 /// (a line breaks there); a run without a single plottable frame gives a figure that says so and
@@ -20,6 +22,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include <fire_livwo/eval/boundary_score.hpp>
 
 namespace fire_livwo::app {
 
@@ -50,6 +54,11 @@ struct FigureRun {
   std::string failure_reason;                                   ///< why
   double avg_err_m = std::numeric_limits<double>::quiet_NaN();  ///< AvgErr (legend), NaN: none
   double o_v_threshold = 0.4;  ///< the policy's O_V threshold (paper: 0.4)
+  /// The simulator's truth through the policy's band (switch_score.hpp), against s: where the
+  /// ideal geometry is degenerate, and where the camera's true mean transmittance is degraded.
+  /// Empty without conditions.csv (a bag, or no camera); drawn only against s.
+  std::vector<PathInterval> truth_degenerate;
+  std::vector<PathInterval> truth_smoke;
 };
 
 /// A stretch of the run in one mode.
@@ -88,6 +97,7 @@ struct FigureColours {
   static constexpr Bgr kDegraded{14, 127, 255};   ///< tracking strip: degraded (orange)
   static constexpr Bgr kLost{40, 39, 214};        ///< tracking strip: lost (red)
   static constexpr Bgr kTracking{200, 230, 200};  ///< tracking strip: tracking (pale green)
+  static constexpr Bgr kTruthBar{80, 80, 80};     ///< the simulator's truth intervals (dark grey)
 };
 
 /// A mode's line colour in trajectories.png (fixed per name).
@@ -123,6 +133,7 @@ struct DegeneracyFigure {
   PlotAxes tracking;                 ///< the tracking strip (same x)
   bool against_s = true;             ///< x is the path position (else time)
   std::vector<ModeInterval> shaded;  ///< the intervals shaded (non-nominal modes)
+  int truth_bars = 0;                ///< truth intervals drawn (both panels)
   std::string note;                  ///< "" or why nothing was plotted
 };
 

@@ -181,6 +181,36 @@ TEST(RunFigures, DegeneracyShadesTheSwitchedIntervalAndMarksTracking) {
   EXPECT_FALSE(colour_at(img, fig.tracking, 80.0, 0.5, FigureColours::kDegraded, 3));
 }
 
+TEST(RunFigures, TheSimulatorsTruthIsABarAlongTheBottomOfItsPanel) {
+  FigureRun run = synthetic_run();
+  PathInterval corridor, smoke;
+  corridor.s_start = 28.0, corridor.s_end = 52.0;
+  smoke.s_start = 60.0, smoke.s_end = 70.0;
+  run.truth_degenerate = {corridor};
+  run.truth_smoke = {smoke};
+  const fs::path p = out_dir() / "degeneracy_truth.png";
+  const DegeneracyFigure fig = write_degeneracy_png(p.string(), run);
+  EXPECT_EQ(fig.truth_bars, 2);
+  const cv::Mat img = read(p);
+  ASSERT_FALSE(img.empty());
+  const Bgr bar = FigureColours::kTruthBar;
+  const auto bottom = [](const PlotAxes& a) { return a.top + a.height - 4; };
+  // O_G panel: the bar under [28, 52] m only; O_V panel: under [60, 70] m only.
+  EXPECT_TRUE(colour_near(img, fig.o_g.px_x(40.0), bottom(fig.o_g), bar, 1));
+  EXPECT_TRUE(colour_near(img, fig.o_g.px_x(29.0), bottom(fig.o_g), bar, 1));
+  EXPECT_FALSE(colour_near(img, fig.o_g.px_x(20.0), bottom(fig.o_g), bar, 3));
+  EXPECT_FALSE(colour_near(img, fig.o_g.px_x(65.0), bottom(fig.o_g), bar, 3));
+  EXPECT_TRUE(colour_near(img, fig.o_v.px_x(65.0), bottom(fig.o_v), bar, 1));
+  EXPECT_FALSE(colour_near(img, fig.o_v.px_x(40.0), bottom(fig.o_v), bar, 3));
+  // Above the bar the panel is as before (the livw shading at 40 m).
+  const double y_low = std::pow(10.0, fig.o_g.y_min + 0.1 * (fig.o_g.y_max - fig.o_g.y_min));
+  EXPECT_TRUE(colour_at(img, fig.o_g, 40.0, y_low, mode_shade("livw")));
+  // Against time (no ground truth) there is no path position to draw them at.
+  FigureRun no_s = synthetic_run(false);
+  no_s.truth_degenerate = {corridor};
+  EXPECT_EQ(write_degeneracy_png((out_dir() / "deg_truth_t.png").string(), no_s).truth_bars, 0);
+}
+
 TEST(RunFigures, WithoutGroundTruthTheEstimateAloneAgainstTime) {
   const FigureRun run = synthetic_run(false);
   const fs::path p = out_dir() / "trajectory_no_truth.png";
