@@ -92,7 +92,8 @@ LidarScan LidarSimulator::scan(double t0, const PoseFunction& pose, LidarScanSta
           t == 1.0 ? wall.has_value() : budget_.surface(rho_cos, 1.0, hit.range).has_value();
       if (clear_detectable && hit.range >= model_.min_range_m) {
         const double cos2 = cos_inc * cos_inc, r_b = hit.range * bearing_sigma_;
-        const double var = range_sigma_ * range_sigma_ * cos2 + r_b * r_b * (1.0 - cos2);
+        const double var = range_sigma_ * range_sigma_ * cos2 + r_b * r_b * (1.0 - cos2) +
+                           model_.ideal_residual_floor_m2;
         ideal.add_point(hit.point, hit.normal, std::sqrt(std::max(var, 1e-6)), R, p_G);
       }
     }

@@ -215,6 +215,7 @@ void parse_lidar(YamlMap s, Scenario& sc) {
                  "probability that a detected smoke echo is reported (default 1); smoke echoes "
                  "now follow from the link budget");
   l.smoke_echo_report_prob = s.number_or("smoke_echo_report_prob", 1.0, Range{0.0, 1.0});
+  l.ideal_residual_floor_m2 = s.number_or("ideal_residual_floor_m2", 1.0e-3, Range{0.0, 1.0});
   l.detect_threshold = s.number_or("detect_threshold", 0.1 / (190.0 * 190.0), Range{0.0, 1.0});
   l.return_mode = optional_choice<LidarReturnMode>(s, "return_mode", LidarReturnMode::kFirst,
                                                    {{"first", LidarReturnMode::kFirst},

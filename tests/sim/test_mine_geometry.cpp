@@ -179,16 +179,16 @@ TEST(MineGeometry, Tunnel1IsRichAndTunnel3DegenerateAlongItsAxis) {
   }
 }
 
-TEST(MineGeometry, TheIdealInformationIsRichInTunnel1AndDegenerateFromTunnel2On) {
-  // The simulator's truth for D_G (conditions.csv ideal_s_p / ideal_s_r, docs/simulator.md).
-  // Without map error it is sharper than the mapped stations above: Tunnel1 has a few places
-  // near the threshold (s_p 130–170 at 10, 25, 55, 75, 85 m: the sweep), so the stations here
-  // are clear of them, below the policy's band (130·0.8); sparse Tunnel2 and Tunnel3 are far
-  // above it.
+TEST(MineGeometry, TheIdealInformationIsRichInTunnels1And2AndDegenerateAlongTunnel3) {
+  // The simulator's truth for D_G (conditions.csv ideal_s_p / ideal_s_r, docs/simulator.md),
+  // weighted as the odometry weighs its rows (sensor variance + the residual floor). Tunnel1
+  // and sparse Tunnel2 stay below the detector's threshold (the sweep: s_p 9–41 in Tunnel1,
+  // 49–93 in Tunnel2, one spot of 134 at their junction, s = 90 m); Tunnel3 is far above it up
+  // to its end wall.
   GeometryOracle oracle("mine");
   const bool sweep = std::getenv("FIRE_LIVWO_PRINT_MINE_GEOMETRY") != nullptr;
   const double threshold = GeometricDegeneracyConfig{}.s_p_threshold;
-  std::vector<double> stations = {20.0, 30.0, 45.0, 60.0, 80.0, 95.0, 150.0, 190.0, 230.0, 260.0};
+  std::vector<double> stations = {20.0, 30.0, 45.0, 60.0, 100.0, 105.0, 150.0, 190.0, 230.0};
   if (sweep) {
     stations.clear();
     for (double s = 5.0; s < 280.0; s += 5.0) stations.push_back(s);
@@ -200,11 +200,11 @@ TEST(MineGeometry, TheIdealInformationIsRichInTunnel1AndDegenerateFromTunnel2On)
                 st.axial_info, st.degenerate ? 1 : 0);
     if (sweep) continue;
     ASSERT_GT(st.matched, 20000) << "s " << s;
-    EXPECT_LT(st.s_r, 0.8 * threshold) << "s = " << s;  // the rotation is held everywhere
-    if (s < 90.0) {
-      EXPECT_LT(st.s_p, 0.8 * threshold) << "Tunnel1 s = " << s;
+    EXPECT_LT(st.s_r, threshold) << "s = " << s;  // the rotation is held everywhere
+    if (s < 112.0) {
+      EXPECT_LT(st.s_p, 0.8 * threshold) << "Tunnel1/2 s = " << s;
     } else {
-      EXPECT_GT(st.s_p, 1.5 * threshold) << "Tunnel2/3 s = " << s;
+      EXPECT_GT(st.s_p, 3.0 * threshold) << "Tunnel3 s = " << s;
     }
   }
 }

@@ -30,9 +30,12 @@ struct LidarScanStats {
   /// The scan's ideal geometric information over the body pose error (δθ, δp), as
   /// detect/geometric_hessian.hpp accumulates it: one row per beam whose surface echo would be
   /// detected in clear air (at or beyond the minimum range), on the true surface and normal at
-  /// the true pose of its time, weighted by the LiDAR's own point-to-plane variance
-  /// σ_r² cos²θ + r² σ_b² sin²θ (θ the incidence angle). Smoke, map error and downsampling are
-  /// not in it: ConditionSample::ideal_s_p / ideal_s_r, the truth of the geometric detector.
+  /// the true pose of its time, weighted as the odometry weighs a LiDAR row: the LiDAR's own
+  /// point-to-plane variance σ_r² cos²θ + r² σ_b² sin²θ (θ the incidence angle) plus
+  /// LidarModel::ideal_residual_floor_m2 (the odometry's residual floor; without it grazing rows
+  /// at millimetres dominate and the score is 4–5× off the detector's scale). Smoke, map error
+  /// and downsampling are not in it: ConditionSample::ideal_s_p / ideal_s_r, the truth of the
+  /// geometric detector.
   Eigen::Matrix<double, 6, 6> ideal_information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 

@@ -97,6 +97,10 @@ struct LidarModel {
   double smoke_lidar_ratio_sr = 1.0e4;
   /// Shape k of the per-bin gamma fluctuation of a smoke echo (k = 1: exponential speckle) [-].
   double smoke_fluctuation_shape = 4.0;
+  /// Added to each ideal row's point-to-plane variance (LidarScanStats::ideal_information) [m²]:
+  /// the odometry's `lidar.residual_variance_floor_m2` default, so that the truth of the
+  /// geometric detector weighs its rows as the odometry does and shares its threshold's scale.
+  double ideal_residual_floor_m2 = 1.0e-3;
 };
 
 /// 4D radar model parameters (Oculii Eagle-like): persistent scatterers and a radar equation.
