@@ -20,28 +20,40 @@ struct Synthetic {
   std::vector<ConditionSample> truth;
 };
 
-/// Truth degraded on [on_true, off_true), the detector's flag on [on_det, off_det).
-Synthetic geometric(double on_true, double off_true, double on_det, double off_det) {
+/// A frame and a truth sample at every s, each filled in by its function (t = s set before).
+template <typename FrameFn, typename TruthFn>
+Synthetic sweep(FrameFn&& frame, TruthFn&& sample) {
   Synthetic x;
   for (int i = 0; i <= 1000; ++i) {
     const double s = 0.1 * i;
     FigureFrame f;
     f.t = f.s = s;
-    f.o_g = 50.0;
-    f.o_g_threshold = 130.0;
-    f.d_g = (s >= on_det && s < off_det) ? 1 : 0;
+    frame(s, f);
     x.run.frames.push_back(f);
     ConditionSample c;
     c.t = c.s = s;
-    // Inside: far above the threshold; just outside, in the hysteresis band (still degenerate
-    // until it falls below 130·0.8 = 104); clearly conditioned further out.
-    c.ideal_s_p = (s >= on_true && s < off_true)          ? 5000.0
-                  : (s >= off_true && s < off_true + 2.0) ? 110.0
-                                                          : 20.0;
-    c.ideal_s_r = 60.0;
+    sample(s, c);
     x.truth.push_back(c);
   }
   return x;
+}
+
+/// Truth degraded on [on_true, off_true), the detector's flag on [on_det, off_det).
+Synthetic geometric(double on_true, double off_true, double on_det, double off_det) {
+  return sweep(
+      [&](double s, FigureFrame& f) {
+        f.o_g = 50.0;
+        f.o_g_threshold = 130.0;
+        f.d_g = (s >= on_det && s < off_det) ? 1 : 0;
+      },
+      [&](double s, ConditionSample& c) {
+        // Inside: far above the threshold; just outside, in the hysteresis band (still
+        // degenerate until it falls below 130·0.8 = 104); clearly conditioned further out.
+        c.ideal_s_p = (s >= on_true && s < off_true)          ? 5000.0
+                      : (s >= off_true && s < off_true + 2.0) ? 110.0
+                                                              : 20.0;
+        c.ideal_s_r = 60.0;
+      });
 }
 
 TEST(SwitchScore, GeometricBoundariesAgainstTheIdealScoresThroughTheBand) {
@@ -83,21 +95,16 @@ TEST(SwitchScore, GeometricScoreNeedsIdealScoresAndAnOgThreshold) {
 TEST(SwitchScore, VisualBoundariesAgainstTheTrueTransmittance) {
   // True transmittance 0.9, 0.2 on 20–40 m, 0.45 (inside the band 0.4–0.48) to 45 m; D_V on
   // 21–47 m and once more, spuriously, at 70–72 m.
-  Synthetic x;
-  for (int i = 0; i <= 1000; ++i) {
-    const double s = 0.1 * i;
-    FigureFrame f;
-    f.t = f.s = s;
-    f.o_v = 0.5;
-    f.d_v = ((s >= 21.0 && s < 47.0) || (s >= 70.0 && s < 72.0)) ? 1 : 0;
-    x.run.frames.push_back(f);
-    ConditionSample c;
-    c.t = c.s = s;
-    c.camera_mean_transmittance = (s >= 20.0 && s < 40.0)   ? 0.2
-                                  : (s >= 40.0 && s < 45.0) ? 0.45
-                                                            : 0.9;
-    x.truth.push_back(c);
-  }
+  const Synthetic x = sweep(
+      [](double s, FigureFrame& f) {
+        f.o_v = 0.5;
+        f.d_v = ((s >= 21.0 && s < 47.0) || (s >= 70.0 && s < 72.0)) ? 1 : 0;
+      },
+      [](double s, ConditionSample& c) {
+        c.camera_mean_transmittance = (s >= 20.0 && s < 40.0)   ? 0.2
+                                      : (s >= 40.0 && s < 45.0) ? 0.45
+                                                                : 0.9;
+      });
   const auto score = visual_boundary_score(x.run, x.truth, 0.4, 0.2);
   ASSERT_TRUE(score.has_value());
   ASSERT_EQ(score->boundaries.size(), 2u);
